@@ -50,7 +50,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 import math
 import time
-from typing import Callable, Mapping, Sequence
+from typing import Callable, Mapping
 
 import numpy as np
 
@@ -103,77 +103,6 @@ def interface_names(settings: CrankshaftReductionSettings, n_throws: int = 4) ->
     pins = [f"pin{i}" for i in range(1, n_throws + 1)] if settings.pin_interfaces == "pin" else \
         [f"pin{i}{s}" for i in range(1, n_throws + 1) for s in "ab"]
     return ["flange"] + [f"main{i}" for i in range(1, n_throws + 2)] + pins
-
-
-def craig_bampton_components(K, M, nodes: np.ndarray, interfaces: Sequence[tuple[str, np.ndarray]],
-                             components: Sequence[Sequence[int]], n_eigenmodes: int):
-    """Craig-Bampton basis with RBE2 rings where only the master `components`
-    (indices into (u_x, u_y, u_z, th_x, th_y, th_z)) of interfaces 2..n are boundary
-    DOFs; the first interface is fixed (FFRF reference) and gets no modes.
-
-    Returns a ``fem.reduction.CraigBamptonModel`` (mode basis 3N x m, static modes in
-    interface order, then eigenmodes). With all 6 components it spans the same space as
-    ``fem.reduction.craig_bampton``."""
-    import scipy.sparse as sp
-    import scipy.sparse.linalg as spla
-    from fem.reduction import CraigBamptonModel, _check_interfaces, _ro, rbe2_constraint_basis, \
-        rigid_body_inertia, rigid_body_modes
-
-    nodes = np.asarray(nodes, float)
-    N = len(nodes)
-    if K.shape != (3 * N, 3 * N) or M.shape != K.shape:
-        raise ValueError(f"K and M must be (3N, 3N) = ({3 * N}, {3 * N}), got {K.shape} and {M.shape}")
-    if len(components) != len(interfaces) - 1:
-        raise ValueError(f"components must list the boundary masters of interfaces 2..n "
-                         f"({len(interfaces) - 1} entries), got {len(components)}")
-    comps = [tuple(sorted(set(int(c) for c in cs))) for cs in components]
-    if any(not cs or cs[0] < 0 or cs[-1] > 5 for cs in comps):
-        raise ValueError(f"each interface needs 1..6 master components in 0..5, got {components!r}")
-    if not (isinstance(n_eigenmodes, (int, np.integer)) and n_eigenmodes >= 0):
-        raise ValueError(f"n_eigenmodes must be an integer >= 0, got {n_eigenmodes!r}")
-    _check_interfaces(N, interfaces)
-    T = rbe2_constraint_basis(nodes, interfaces)
-    n_free = T.shape[1] - 6 * len(interfaces)
-    b = np.array([n_free + 6 * j + c for j, cs in enumerate(comps, start=1) for c in cs], dtype=np.int64)
-    keep = np.ones(T.shape[1], dtype=bool)
-    keep[n_free:n_free + 6] = False            # reference interface: fixed
-    keep[b] = False
-    i_dofs = np.flatnonzero(keep)
-    K = sp.csr_matrix(K)
-    M = sp.csr_matrix(M)
-    Kt = (T.T @ K @ T).tocsr()
-    Mt = (T.T @ M @ T).tocsr()
-    Kii = Kt[i_dofs][:, i_dofs].tocsc()
-    from fem.sparse_solve import factorize
-
-    solve = factorize(Kii)
-    Pt = np.zeros((T.shape[1], b.size + n_eigenmodes))
-    Pt[b, np.arange(b.size)] = 1.0
-    Pt[i_dofs, :b.size] = -solve(np.asarray(Kt[i_dofs][:, b].todense()))
-    freqs = np.zeros(0)
-    if n_eigenmodes:
-        Mii = Mt[i_dofs][:, i_dofs].tocsc()
-        op = spla.LinearOperator(Kii.shape, matvec=solve, dtype=float)
-        v0 = np.random.default_rng(7).standard_normal(Kii.shape[0])
-        w2, phi = spla.eigsh(Kii, k=n_eigenmodes, M=Mii, sigma=0.0, which="LM", OPinv=op, v0=v0)
-        order = np.argsort(w2)
-        w2, phi = w2[order], phi[:, order]
-        phi /= np.sqrt(np.einsum("ij,ij->j", phi, Mii @ phi))
-        Pt[i_dofs, b.size:] = phi
-        freqs = np.sqrt(np.abs(w2)) / (2 * math.pi)
-    Psi = np.asarray(T @ Pt)
-    names = tuple(n for n, _ in interfaces)
-    idx = tuple(np.asarray(i, dtype=np.int64) for _, i in interfaces)
-    B = np.hstack([rigid_body_modes(nodes), Psi])
-    sym = lambda A: 0.5 * (A + A.T)  # noqa: E731
-    mass, com, J = rigid_body_inertia(M, nodes)
-    return CraigBamptonModel(
-        nodes=_ro(nodes), mode_basis=_ro(Psi), interface_names=names, interface_nodes=tuple(_ro(i) for i in idx),
-        interface_centers=_ro(np.array([nodes[i].mean(axis=0) for i in idx])), n_static=int(b.size),
-        n_eigen=int(n_eigenmodes), fixed_interface_frequencies=_ro(freqs),
-        stiffness_reduced=_ro(sym(Psi.T @ (K @ Psi))), mass_reduced=_ro(sym(Psi.T @ (M @ Psi))), mass=mass,
-        center_of_mass=_ro(com), inertia=_ro(J), free_basis_stiffness=_ro(sym(B.T @ (K @ B))),
-        free_basis_mass=_ro(sym(B.T @ (M @ B))))
 
 
 def mean_axis_basis(nodes: np.ndarray, M, Psi: np.ndarray) -> np.ndarray:
@@ -289,6 +218,7 @@ def reduce_crankshaft(geometry, settings: CrankshaftReductionSettings = Cranksha
             return _from_arrays(geometry, settings, hit, names)
     say = progress or (lambda msg: None)
     from fem.assembly import assemble
+    from fem.reduction import craig_bampton
 
     timings = {}
     t0 = time.perf_counter()
@@ -303,7 +233,7 @@ def reduce_crankshaft(geometry, settings: CrankshaftReductionSettings = Cranksha
     t0 = time.perf_counter()
     interfaces = [(n, mesh.node_set(n)) for n in names]
     comps = [RADIAL if settings.boundary == "radial" else tuple(range(6))] * (len(names) - 1)
-    cb = craig_bampton_components(K, M, mesh.nodes, interfaces, comps, settings.n_eigenmodes)
+    cb = craig_bampton(K, M, mesh.nodes, interfaces, settings.n_eigenmodes, comps)
     timings["reduction"] = time.perf_counter() - t0
     t0 = time.perf_counter()
     Psi = cb.mode_basis if settings.frame == "interface" else mean_axis_basis(mesh.nodes, M, cb.mode_basis)

@@ -117,10 +117,15 @@ def static_check(K, nodes, interfaces, model, seat: str, force: float) -> dict:
     master = np.searchsorted(keep, n_free + 6 * j + np.arange(6))
     f[master[0]] = force
     u_fe = spla.splu(Kt.tocsc()).solve(f)[master]
-    fg = np.zeros(model.n_modes)
-    fg[6 * (j - 1)] = force
-    q = np.linalg.solve(model.stiffness_reduced, fg)
-    u_cb = q[6 * (j - 1):6 * j]
+    # CB: the seat's 6 master motions per mode (rigid ring: exact least-squares fit of its nodes),
+    # generalized force by virtual work, F delta u_x(master) = fg . delta q
+    from fem.reduction import node_dofs, rigid_map
+
+    ring = np.asarray(interfaces[j][1])
+    G = rigid_map(nodes[ring], nodes[ring].mean(axis=0))
+    P = np.linalg.lstsq(G, np.asarray(model.mode_basis)[node_dofs(ring)], rcond=None)[0]  # (6, m)
+    q = np.linalg.solve(model.stiffness_reduced, force * P[0])
+    u_cb = P @ q
     return {"seat": seat, "clamped": names[0], "force": force, "master_fe": u_fe.tolist(), "master_cb": u_cb.tolist(),
             "deflection_fe": float(u_fe[0]), "deflection_cb": float(u_cb[0]),
             "rel_error": float(np.linalg.norm(u_cb - u_fe) / np.linalg.norm(u_fe))}
@@ -171,6 +176,7 @@ class ModalReport:
     exact: Mapping[str, float] = field(default_factory=dict)
     static: Mapping[str, object] | None = None
     timings: Mapping[str, float] = field(default_factory=dict)
+    n_static: int = 0
 
     def to_dict(self) -> dict:
         """Plain JSON-ready dict (no shapes)."""
@@ -191,6 +197,7 @@ class ModalReport:
             "mass": self.mass, "center_of_mass": np.asarray(self.center_of_mass).tolist(),
             "inertia_tensor_com": np.asarray(self.inertia).tolist(), "inertia_axis": self.axial_inertia,
             "exact": dict(self.exact), "interfaces": list(self.interfaces), "n_eigenmodes": self.n_eigenmodes,
+            "n_static_modes": self.n_static,
             "n_cb_modes": int(self.cases["cb"].frequencies.size + 0) if "cb" in self.cases else 0,
             "supports": [{"seat": s.seat, "radial": [_num(v) for v in s.radial], "axial": _num(s.axial),
                           "angle": s.angle} for s in self.supports],
@@ -390,7 +397,7 @@ def run_modal_report(name: str, mesh: SolidMesh, material, interfaces: Sequence[
     return ModalReport(name, mesh, st, mass, com, Jc, float(J0[2, 2]), cases, comps, supports,
                        tuple(n for n, _ in interfaces), np.array([nodes[i].mean(axis=0) for _, i in interfaces]),
                        int(model.n_eigen), float(speed_ratio), orders, cd,
-                       beam, ex, static, timings)
+                       beam, ex, static, timings, int(model.n_static))
 
 
 def _default_static_seat(geometry, interfaces) -> str:

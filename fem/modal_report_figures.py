@@ -193,7 +193,7 @@ def markdown_section(report, figures: Mapping[str, str]) -> str:
     L = [f"## {r.name}", ""]
     L.append(f"Mesh: {r.mesh.n_nodes} nodes, {r.mesh.n_elements} {r.mesh.element_type} elements, "
              f"{r.mesh.n_dofs} DOF; interfaces (RBE2, first = FFRF reference): {', '.join(r.interfaces)}; "
-             f"Craig-Bampton: {r.n_eigenmodes} fixed-interface modes + {6 * (len(r.interfaces) - 1)} static "
+             f"Craig-Bampton: {r.n_eigenmodes} fixed-interface modes + {r.n_static} static "
              f"modes.")
     ex = r.exact
     L.append(f"Mass {r.mass:.4f} kg" + (f" (exact geometry {ex['mass']:.4f} kg)" if "mass" in ex else "")

@@ -23,9 +23,18 @@ from fem.geometry import ShaftGeometry
 from fem.mesh import SolidMesh
 from fem.reduction import CraigBamptonModel, craig_bampton
 
-PIPELINE_VERSION = 2  # 2: FFRF extra products in mean-axis and interface frames
+PIPELINE_VERSION = 3  # 2: FFRF extra products in mean-axis and interface frames; 3: boundary setting
 ELEMENT_TYPES = ("hex20", "hex8")
 INTERFACES = ("ring", "surface")
+BOUNDARIES = ("loaded", "full")
+# boundary = "loaded": the Craig-Bampton boundary masters of each seat kind (indices into
+# u_x, u_y, u_z, theta_x, theta_y, theta_z): what the part on the seat loads. Bearings:
+# radial and axial forces (locating or not; no tilting stiffness in the train model);
+# gears: all six (the rigid gear is joined on all six and its mass and inertia load
+# every master; without u_z the input shaft's 3.3 kHz axial mode is 1.1 % off, docs/fem.md);
+# couplings: all six (a coupling may transmit any load); road-load seats: the load torque.
+LOADED_COMPONENTS = {"bearing": (0, 1, 2), "gear": (0, 1, 2, 3, 4, 5), "coupling": (0, 1, 2, 3, 4, 5),
+                     "load": (5,)}
 
 
 @dataclass(frozen=True)
@@ -44,6 +53,7 @@ class ReductionSettings:
     element_length: float = 0.025
     n_eigenmodes: int = 15
     interface: str = "ring"
+    boundary: str = "loaded"
 
     def __post_init__(self) -> None:
         if self.element_type not in ELEMENT_TYPES:
@@ -57,6 +67,8 @@ class ReductionSettings:
             raise ValueError(f"n_eigenmodes must be an integer >= 1, got {self.n_eigenmodes!r}")
         if self.interface not in INTERFACES:
             raise ValueError(f"interface must be one of {INTERFACES}, got {self.interface!r}")
+        if self.boundary not in BOUNDARIES:
+            raise ValueError(f"boundary must be one of {BOUNDARIES}, got {self.boundary!r}")
 
 
 @dataclass(frozen=True, eq=False)
@@ -79,6 +91,14 @@ def interface_sets(geometry: ShaftGeometry, mesh: SolidMesh, interface: str) -> 
     return [(s.name, mesh.node_set(s.name + suffix)) for s in geometry.seats]
 
 
+def boundary_components(geometry: ShaftGeometry, boundary: str) -> list[tuple[int, ...]]:
+    """Boundary master components of seats 2..n (the first seat is the FFRF reference)."""
+    if boundary not in BOUNDARIES:
+        raise ValueError(f"boundary must be one of {BOUNDARIES}, got {boundary!r}")
+    full = tuple(range(6))
+    return [full if boundary == "full" else LOADED_COMPONENTS[s.kind] for s in geometry.seats[1:]]
+
+
 def build_mesh(geometry: ShaftGeometry, settings: ReductionSettings) -> SolidMesh:
     from fem.shaft_mesh import mesh_shaft
 
@@ -91,7 +111,8 @@ def reduce_shaft(geometry: ShaftGeometry, settings: ReductionSettings = Reductio
                  progress: Callable[[str], None] | None = None) -> ReducedShaft:
     """Mesh, assemble and reduce `geometry` (or load all of it from the cache)."""
     extra = dict(extra or {})
-    key = cache.cache_key("shaft-cb", PIPELINE_VERSION, geometry, settings, sorted(extra))
+    key = cache.cache_key("shaft-cb", PIPELINE_VERSION, geometry, settings, sorted(extra),
+                          boundary_components(geometry, settings.boundary))
     if use_cache:
         hit = cache.load("shaft", key)
         if hit is not None:
@@ -116,7 +137,7 @@ def reduce_shaft(geometry: ShaftGeometry, settings: ReductionSettings = Reductio
     say(f"{geometry.name}: assembled {mesh.n_dofs} DOF ({timings['assembly']:.1f} s); Craig-Bampton reduction")
     t0 = time.perf_counter()
     model = craig_bampton(K, M, mesh.nodes, interface_sets(geometry, mesh, settings.interface),
-                          settings.n_eigenmodes)
+                          settings.n_eigenmodes, boundary_components(geometry, settings.boundary))
     timings["reduction"] = time.perf_counter() - t0
     ex = {}
     for name, fn in extra.items():

@@ -6,17 +6,23 @@ Each interface is a set of mesh nodes that moves as a rigid body (RBE2): the
 basis is the classic Craig-Bampton one (Craig & Bampton, AIAA J. 6 (1968)
 1313; Craig & Kurdila, *Fundamentals of Structural Dynamics*, 2006, ch. 18):
 
-* static (constraint) modes: unit master motion of one interface, all other
-  interfaces fixed, interior nodes statically condensed,
-  ``u_i = -K_ii^-1 K_ib T_b``;
+* static (constraint) modes: unit motion of one boundary master, all other
+  boundary masters fixed, interior DOFs statically condensed,
+  ``u_i = -K_ii^-1 K_ib``;
 * fixed-interface normal modes: the lowest eigenmodes of (K_ii, M_ii) with
-  every interface node fixed.
+  every boundary master fixed.
+
+By default all six masters of an interface are boundary DOFs (classic
+Craig-Bampton). ``components`` keeps only the loaded ones (e.g. u_x, u_y at a
+radial bearing, theta_z at a torque seat) as boundary DOFs and treats the
+other masters of the still rigid ring as interior DOFs: fewer static modes
+for the same static exactness at the loads (Craig & Kurdila 2006, sec. 18.3).
 
 As in ``exudyn.FEM.FEMinterface.ComputeHurtyCraigBamptonModes(RBE2,
 excludeRigidBodyMotion=True)`` the static modes of the first interface are
 left out: in the FFRF body the floating frame carries that interface's rigid
-motion, so the basis holds ``6 (n_interfaces - 1) + n_eigenmodes`` modes and
-every mode vanishes on the first interface. The result matches the layout of
+motion, so the basis holds ``6 (n_interfaces - 1) + n_eigenmodes`` modes (fewer with
+``components``) and every mode vanishes on the first interface. The result matches the layout of
 ``FEMinterface.modeBasis['matrix']`` (3N x m, DOFs interleaved per node).
 """
 from __future__ import annotations
@@ -78,6 +84,8 @@ class CraigBamptonModel:
     mass [kg], center_of_mass [m], inertia (3x3 about the mesh origin) [kg m^2]
     free_basis_stiffness, free_basis_mass: K, M projected on [rigid modes, Psi]
                        (6 + m square), for free-free frequencies of the reduced body
+    boundary_components: per interface 2..n, the master components (0..5 =
+                       u_x, u_y, u_z, theta_x, theta_y, theta_z) with a static mode
     """
 
     nodes: np.ndarray
@@ -95,6 +103,7 @@ class CraigBamptonModel:
     inertia: np.ndarray
     free_basis_stiffness: np.ndarray
     free_basis_mass: np.ndarray
+    boundary_components: tuple[tuple[int, ...], ...] = ()
 
     @property
     def n_modes(self) -> int:
@@ -129,6 +138,10 @@ class CraigBamptonModel:
         d["scalars"] = np.array([self.n_static, self.n_eigen, self.mass])
         for i, idx in enumerate(self.interface_nodes):
             d[f"interface_nodes_{i}"] = idx
+        mask = np.zeros((max(len(self.interface_names) - 1, 0), 6), dtype=bool)
+        for j, cs in enumerate(self.boundary_components):
+            mask[j, list(cs)] = True
+        d["boundary_mask"] = mask
         return d
 
     @classmethod
@@ -143,6 +156,8 @@ class CraigBamptonModel:
             stiffness_reduced=_ro(d["stiffness_reduced"]), mass_reduced=_ro(d["mass_reduced"]), mass=float(mass),
             center_of_mass=_ro(d["center_of_mass"]), inertia=_ro(d["inertia"]),
             free_basis_stiffness=_ro(d["free_basis_stiffness"]), free_basis_mass=_ro(d["free_basis_mass"]),
+            boundary_components=tuple(tuple(int(c) for c in np.flatnonzero(row)) for row in d["boundary_mask"])
+            if "boundary_mask" in d else tuple([tuple(range(6))] * (len(names) - 1)),
         )
 
 
@@ -174,13 +189,41 @@ def _check_interfaces(n_nodes: int, interfaces: Sequence[tuple[str, np.ndarray]]
         seen[idx] = True
 
 
+COMPONENTS = ("u_x", "u_y", "u_z", "theta_x", "theta_y", "theta_z")
+
+
+def _check_components(components, n_interfaces: int) -> list[tuple[int, ...]]:
+    if components is None:
+        return [tuple(range(6))] * (n_interfaces - 1)
+    components = list(components)
+    if len(components) != n_interfaces - 1:
+        raise ValueError(f"components must list the boundary masters of interfaces 2..n "
+                         f"({n_interfaces - 1} entries), got {len(components)}")
+    comps = [tuple(sorted(set(int(c) for c in cs))) for cs in components]
+    if any(not cs or cs[0] < 0 or cs[-1] > 5 for cs in comps):
+        raise ValueError(f"each interface needs 1..6 master components in 0..5 {COMPONENTS}, got {components!r}")
+    return comps
+
+
 def craig_bampton(K: sp.spmatrix, M: sp.spmatrix, nodes: np.ndarray,
-                  interfaces: Sequence[tuple[str, np.ndarray]], n_eigenmodes: int) -> CraigBamptonModel:
+                  interfaces: Sequence[tuple[str, np.ndarray]], n_eigenmodes: int,
+                  components: Sequence[Sequence[int]] | None = None) -> CraigBamptonModel:
     """Craig-Bampton basis with RBE2 interfaces (see the module docstring).
 
     K, M: (3N, 3N) sparse stiffness and mass; nodes: (N, 3) [m];
     interfaces: [(name, node indices), ...], disjoint, first = FFRF reference;
-    n_eigenmodes >= 0 fixed-interface eigenmodes.
+    n_eigenmodes >= 0 fixed-interface eigenmodes;
+    components: for interfaces 2..n, the master components (indices into
+    ``COMPONENTS`` = u_x, u_y, u_z, theta_x, theta_y, theta_z) that are boundary
+    DOFs; default all six. Every interface stays a rigid ring (RBE2); its other
+    masters are interior DOFs: statically condensed in the static modes and free
+    in the fixed-interface modes. Any boundary/interior partition gives a valid
+    Craig-Bampton basis (Craig & Kurdila 2006, sec. 18.3); it is statically exact
+    for loads on the boundary DOFs with the reference interface fixed, and loads
+    on the interior masters are represented through the eigenmodes only.
+
+    Columns of the mode basis: static modes in interface order (components
+    ascending within an interface), then eigenmodes in ascending frequency.
     """
     nodes = np.asarray(nodes, float)
     N = len(nodes)
@@ -191,46 +234,42 @@ def craig_bampton(K: sp.spmatrix, M: sp.spmatrix, nodes: np.ndarray,
     if n_eigenmodes == 0 and len(interfaces) < 2:
         raise ValueError("a reduced body needs at least one mode: use n_eigenmodes >= 1 or two interfaces")
     _check_interfaces(N, interfaces)
+    comps = _check_components(components, len(interfaces))
 
     names = tuple(n for n, _ in interfaces)
     idx_list = tuple(np.asarray(i, dtype=np.int64) for _, i in interfaces)
     centers = np.array([nodes[i].mean(axis=0) for i in idx_list])
-    b = np.concatenate([node_dofs(i) for i in idx_list])
-    is_b = np.zeros(3 * N, dtype=bool)
-    is_b[b] = True
-    i_dofs = np.flatnonzero(~is_b)
+    # u = T [u_free; q_masters]: every interface a rigid ring with 6 masters at its centroid
+    T = rbe2_constraint_basis(nodes, interfaces)
+    n_free = T.shape[1] - 6 * len(idx_list)
+    b = np.array([n_free + 6 * j + c for j, cs in enumerate(comps, start=1) for c in cs], dtype=np.int64)
+    interior = np.ones(T.shape[1], dtype=bool)
+    interior[n_free:n_free + 6] = False  # reference interface: fixed (the floating frame carries it)
+    interior[b] = False
+    i_dofs = np.flatnonzero(interior)
 
     K = sp.csr_matrix(K)
     M = sp.csr_matrix(M)
-    Kii = K[i_dofs][:, i_dofs].tocsc()
-    Kib = K[i_dofs][:, b]
+    Kt = (T.T @ K @ T).tocsr()
+    Kii = Kt[i_dofs][:, i_dofs].tocsc()
     solve = factorize(Kii)
 
-    # static modes of interfaces 2..n (interface 1 fixed: frame reference)
-    n_static = 6 * (len(idx_list) - 1)
-    Psi = np.zeros((3 * N, n_static + n_eigenmodes))
-    Tb = np.zeros((b.size, n_static))
-    offset = 3 * idx_list[0].size
-    col = 0
-    for j in range(1, len(idx_list)):
-        nb = 3 * idx_list[j].size
-        Tb[offset:offset + nb, col:col + 6] = rigid_map(nodes[idx_list[j]], centers[j])
-        offset += nb
-        col += 6
-    if n_static:
-        Psi[b, :n_static] = Tb
-        Psi[i_dofs, :n_static] = -solve(np.asarray(Kib @ Tb))
-
+    Pt = np.zeros((T.shape[1], b.size + n_eigenmodes))
+    if b.size:  # static (constraint) modes u_i = -K_ii^-1 K_ib
+        Pt[b, np.arange(b.size)] = 1.0
+        Pt[i_dofs, :b.size] = -solve(np.asarray(Kt[i_dofs][:, b].todense()))
     freqs = np.zeros(0)
-    if n_eigenmodes:
-        Mii = M[i_dofs][:, i_dofs].tocsc()
+    if n_eigenmodes:  # fixed-interface normal modes
+        Mii = (T.T @ M @ T).tocsr()[i_dofs][:, i_dofs].tocsc()
         op = spla.LinearOperator(Kii.shape, matvec=solve, dtype=float)
-        w2, phi = spla.eigsh(Kii, k=n_eigenmodes, M=Mii, sigma=0.0, which="LM", OPinv=op)
+        v0 = np.random.default_rng(7).standard_normal(Kii.shape[0])  # fixed start: reproducible
+        w2, phi = spla.eigsh(Kii, k=n_eigenmodes, M=Mii, sigma=0.0, which="LM", OPinv=op, v0=v0)
         order = np.argsort(w2)
         w2, phi = w2[order], phi[:, order]
         phi /= np.sqrt(np.einsum("ij,ij->j", phi, Mii @ phi))  # mass-normalized
-        Psi[i_dofs, n_static:] = phi
+        Pt[i_dofs, b.size:] = phi
         freqs = np.sqrt(np.abs(w2)) / (2 * np.pi)
+    Psi = np.asarray(T @ Pt)
 
     KPsi, MPsi = K @ Psi, M @ Psi
     R = rigid_body_modes(nodes)
@@ -240,10 +279,11 @@ def craig_bampton(K: sp.spmatrix, M: sp.spmatrix, nodes: np.ndarray,
     sym = lambda A: 0.5 * (A + A.T)  # noqa: E731
     return CraigBamptonModel(
         nodes=_ro(nodes), mode_basis=_ro(Psi), interface_names=names, interface_nodes=tuple(_ro(i) for i in idx_list),
-        interface_centers=_ro(centers), n_static=n_static, n_eigen=int(n_eigenmodes),
+        interface_centers=_ro(centers), n_static=int(b.size), n_eigen=int(n_eigenmodes),
         fixed_interface_frequencies=_ro(freqs), stiffness_reduced=_ro(sym(Psi.T @ KPsi)),
         mass_reduced=_ro(sym(Psi.T @ MPsi)), mass=mass, center_of_mass=_ro(com), inertia=_ro(J),
         free_basis_stiffness=_ro(sym(Kf)), free_basis_mass=_ro(sym(Mf)),
+        boundary_components=tuple(comps),
     )
 
 

@@ -208,26 +208,19 @@ def small_mesh():
     return st, mesh, K, M
 
 
-def test_craig_bampton_components_full_equals_classic(small_mesh):
-    """References: fem.reduction.craig_bampton (all 6 RBE2 masters): with all components the
-    same basis span, hence the same free-free frequencies (1e-7); the full FE model with the
-    same RBE2 rings (fem.reduction.rbe2_constraint_basis + fem.modal.free_modes, no reduction):
-    with only (u_x, u_y) masters and the default 8 eigenmodes the first 5 free-free
-    frequencies are within 1 % of it."""
-    from exudyn_model.crankshaft_reduction import CrankshaftReductionSettings, craig_bampton_components, \
-        interface_names
+def test_crankshaft_radial_boundary_against_full_fe(small_mesh):
+    """Reference: the full FE model with the same RBE2 rings (fem.reduction.rbe2_constraint_basis
+    + fem.modal.free_modes, no reduction): with only (u_x, u_y) masters as boundary DOFs and the
+    default 8 eigenmodes the first 5 free-free frequencies are within 1 % of it, and above it
+    (a Ritz basis is stiffer)."""
+    from exudyn_model.crankshaft_reduction import CrankshaftReductionSettings, interface_names
     from fem.modal import free_modes
     from fem.reduction import craig_bampton, rbe2_constraint_basis
 
     _, mesh, K, M = small_mesh
     st = CrankshaftReductionSettings()
-    few = [(n, mesh.node_set(n)) for n in ("flange", "main1", "main3", "pin2")]
-    ref = craig_bampton(K, M, mesh.nodes, few, 6)
-    full = craig_bampton_components(K, M, mesh.nodes, few, [range(6)] * 3, 6)
-    assert full.n_modes == ref.n_modes == 6 * 3 + 6
-    np.testing.assert_allclose(full.free_frequencies()[:10], ref.free_frequencies()[:10], rtol=1e-7)
     ifs = [(n, mesh.node_set(n)) for n in interface_names(st)]
-    radial = craig_bampton_components(K, M, mesh.nodes, ifs, [(0, 1)] * (len(ifs) - 1), st.n_eigenmodes)
+    radial = craig_bampton(K, M, mesh.nodes, ifs, st.n_eigenmodes, [(0, 1)] * (len(ifs) - 1))
     assert radial.n_modes == 2 * 9 + st.n_eigenmodes
     T = rbe2_constraint_basis(mesh.nodes, ifs)
     exact = free_modes((T.T @ K @ T).tocsr(), (T.T @ M @ T).tocsr(), 5).frequencies

@@ -111,3 +111,60 @@ def test_bad_interfaces(beam):
         craig_bampton(K, M, nodes, ifs, -1)
     with pytest.raises(ValueError, match=">= 3"):
         craig_bampton(K, M, nodes, [("a", [0, 1])], 4)
+
+
+def test_partial_boundary_static_load_is_exact(beam):
+    """Craig-Bampton static completeness with a partial boundary (Craig & Kurdila 2006,
+    sec. 18.3): a load on the boundary masters (u_x, u_y, theta_z) of interface 2, interface 3
+    carrying only theta_z, gives the full-FE (same RBE2 rings) deflection of every master of
+    interface 2, including the interior ones (u_z, theta_x, theta_y)."""
+    K, M, nodes, ifs, _ = beam
+    comps = [(0, 1, 5), (5,)]
+    cb = craig_bampton(K, M, nodes, ifs, 6, comps)
+    assert cb.n_static == 4 and cb.n_modes == 4 + 6
+    assert cb.boundary_components == ((0, 1, 5), (5,))
+    load = np.array([1e4, -3e3, 100.0])  # F_x, F_y [N], M_z [N m] at the interface-2 centre
+    T = rbe2_constraint_basis(nodes, ifs)
+    nfree = T.shape[1] - 6 * len(ifs)
+    keep = np.r_[np.arange(nfree), nfree + 6 + np.arange(6 * (len(ifs) - 1))]
+    Tk = T[:, keep]
+    f = np.zeros(len(keep))
+    f[nfree + np.array([0, 1, 5])] = load
+    u_full = Tk @ spla.spsolve((Tk.T @ K @ Tk).tocsc(), f)
+    fq = np.zeros(cb.n_modes)
+    fq[:3] = load  # static modes 0..2: unit u_x, u_y, theta_z of interface 2
+    u_cb = cb.mode_basis @ np.linalg.solve(cb.stiffness_reduced, fq)
+    idx = ifs[1][1]
+    dofs = (3 * idx[:, None] + np.arange(3)).ravel()
+    G = rigid_map(nodes[idx], nodes[idx].mean(axis=0))
+    m_full = np.linalg.lstsq(G, u_full[dofs], rcond=None)[0]
+    m_cb = np.linalg.lstsq(G, u_cb[dofs], rcond=None)[0]
+    np.testing.assert_allclose(m_cb, m_full, rtol=1e-6, atol=1e-9 * np.abs(m_full).max())
+    # the ring stays rigid: its nodes follow its master motion exactly
+    np.testing.assert_allclose(G @ m_cb, u_cb[dofs], atol=1e-12 * np.abs(u_cb).max())
+
+
+def test_partial_boundary_converges_and_full_matches_default(beam):
+    """Reference: the full RBE2-constrained FE model (eigsh). With a partial boundary the
+    free-free frequencies still approach it from above (Rayleigh-Ritz) and fall below 1 % with
+    enough eigenmodes; `components` with all six masters is the default basis (same columns)."""
+    K, M, nodes, ifs, _ = beam
+    T = rbe2_constraint_basis(nodes, ifs)
+    w2 = spla.eigsh((T.T @ K @ T).tocsc(), k=14, M=(T.T @ M @ T).tocsc(), sigma=-1e3, return_eigenvectors=False)
+    f_full = np.sqrt(np.abs(np.sort(w2)))[6:] / (2 * np.pi)
+    f_cb = craig_bampton(K, M, nodes, ifs, 24, [(0, 1, 2), (5,)]).free_frequencies()[: len(f_full)]
+    assert np.all(f_cb >= f_full * (1 - 1e-9))
+    assert np.max(f_cb / f_full - 1) < 1e-2
+    a = craig_bampton(K, M, nodes, ifs, 4)
+    b = craig_bampton(K, M, nodes, ifs, 4, [range(6), range(6)])
+    np.testing.assert_array_equal(a.mode_basis, b.mode_basis)
+
+
+def test_bad_components(beam):
+    K, M, nodes, ifs, _ = beam
+    with pytest.raises(ValueError, match="components must list"):
+        craig_bampton(K, M, nodes, ifs, 4, [(0, 1)])
+    with pytest.raises(ValueError, match="0..5"):
+        craig_bampton(K, M, nodes, ifs, 4, [(0, 6), (1,)])
+    with pytest.raises(ValueError, match="0..5"):
+        craig_bampton(K, M, nodes, ifs, 4, [(), (1,)])
