@@ -1,12 +1,22 @@
 """The steady 2000 r/min case of the paper (section 5.2), figures and summary.
 
     python cases/run_2000rpm.py [--config FILE.toml] [--out DIR] [--shafts ffrf|rigid] [--t-end S] [--step S]
+                                [--engine analytic|multibody] [--coupling two-stage|coupled]
+                                [--crankshaft rigid|ffrf]
 
 Runs the train three times: the baseline with every excitation (TVMS, mesh
 error, flexible bearings, dynamic engine torque), rigid supports (paper
 Fig. 15 a, 16 b) and the average engine torque (Fig. 15 b, 17); writes the
 results of each run (NPZ, CSV, metadata), Fig. 13-17 as PNG and
 summary.json + summary.md into DIR (default results/run_2000rpm).
+
+--engine multibody replaces the analytic engine torque by the multibody engine
+(exudyn_model.engine_coupling; --crankshaft rigid|ffrf): --coupling two-stage
+runs the engine alone once and applies its flange-torque series (the paper's
+way), --coupling coupled puts the engine into the train behind the flexible
+coupling of the train file's [coupling] section. The average-engine variant of a
+coupled run uses the two-stage multibody engine's mean torque. The choice is
+recorded in each run's metadata.json ("engine").
 """
 from __future__ import annotations
 
@@ -14,7 +24,6 @@ import argparse
 import json
 import sys
 import time
-from dataclasses import replace
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
@@ -30,6 +39,8 @@ def _markdown(summaries: dict) -> str:
     b = summaries["baseline"]
     lines = ["# 2000 r/min steady case", "",
              f"Steady window {b['window_s'][0]:.3f}-{b['window_s'][1]:.3f} s.", "",
+             "Engine: " + ", ".join(f"{k} {v}" for k, v in b.get("engine", {}).items()
+                                    if k in ("engine_model", "coupling", "crankshaft") and v), "",
              "| run | input r/min | output r/min | ratio / gear ratio - 1 | max output-speed error % | "
              "mesh 1 RMS kN | mesh 2 RMS kN | wall s | steps/s |", "|---|---|---|---|---|---|---|---|---|"]
     for name, s in summaries.items():
@@ -68,6 +79,12 @@ def main(argv=None) -> int:
     ap.add_argument("--variants", default=",".join(VARIANTS),
                     help="comma-separated runs among " + ", ".join(VARIANTS) + " (default: all)")
     ap.add_argument("--contact-loss", action="store_true", help="teeth may separate (F = 0)")
+    ap.add_argument("--engine", choices=("analytic", "multibody"), default="analytic",
+                    help="engine model (default: %(default)s)")
+    ap.add_argument("--coupling", choices=("two-stage", "coupled"), default="two-stage",
+                    help="multibody engine to transmission (default: %(default)s)")
+    ap.add_argument("--crankshaft", choices=("rigid", "ffrf"), default="rigid",
+                    help="crankshaft of the multibody engine (default: %(default)s)")
     a = ap.parse_args(argv)
 
     from exudyn_model.params import ConfigError, load_train
@@ -75,6 +92,7 @@ def main(argv=None) -> int:
     from exudyn_model.simulate import SolverSettings, run
     from exudyn_model.analysis import summary
     from exudyn_model import plots
+    from exudyn_model.engine_coupling import describe, two_stage_series, variant_options
 
     names = [v.strip() for v in a.variants.split(",") if v.strip()]
     unknown = set(names) - set(VARIANTS)
@@ -84,28 +102,41 @@ def main(argv=None) -> int:
     try:
         train = load_train(a.config)
         settings = SolverSettings(t_end=a.t_end, step=a.step)
-        base_opts = ModelOptions(shafts=a.shafts, contact_loss=a.contact_loss)
+        base_opts = ModelOptions(shafts=a.shafts, contact_loss=a.contact_loss, engine_model=a.engine,
+                                 coupling=a.coupling, crankshaft=a.crankshaft)
     except (ConfigError, ValueError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
     out = Path(a.out)
     results, summaries = {}, {}
+    series = None  # the two-stage engine series, computed once and shared by the variants
     t0 = time.perf_counter()
     for name in names:
-        print(f"[{name}] building the {a.shafts} model ...", flush=True)
+        opts = variant_options(base_opts, VARIANTS[name])
+        print(f"[{name}] building the {a.shafts} model (engine: {a.engine}"
+              + (f", {opts.coupling}, {a.crankshaft} crankshaft" if a.engine == "multibody" else "") + ") ...",
+              flush=True)
         try:
-            model = build_train(train, replace(base_opts, **VARIANTS[name]),
-                                progress=lambda msg: print("  " + msg, flush=True))
+            if opts.engine_model == "multibody" and opts.coupling == "two-stage" and series is None:
+                print(f"  two-stage: the {a.crankshaft}-crankshaft engine alone at 2000 r/min ...", flush=True)
+                series = two_stage_series(train, a.crankshaft, opts.n_engine_orders, gravity=opts.gravity,
+                                          progress=lambda msg: print("  " + msg, flush=True))
+                print(f"  engine series: T0 = {series.t0:.1f} N m, fit error {100 * series.rel_rms_error:.3f} %",
+                      flush=True)
+            model = build_train(train, opts, progress=lambda msg: print("  " + msg, flush=True),
+                                engine_series=series if opts.coupling == "two-stage" else None)
             r = run(model, settings)
-        except (ConfigError, ValueError) as e:
+        except (ConfigError, ValueError, RuntimeError) as e:
             print(f"error: {e}", file=sys.stderr)
             return 2
+        r.meta["engine"] = describe(model, series)
         r.save(out / name)
         results[name] = r
         if not r.completed:
             print(f"[{name}] stopped: {r.message} (saved to {out / name})", file=sys.stderr)
             return 1
         summaries[name] = summary(r)
+        summaries[name]["engine"] = r.meta["engine"]
         print(f"[{name}] done in {r.meta['wall_time_s']:.1f} s ({r.meta['steps_per_s']:.0f} steps/s)", flush=True)
     base = results["baseline"]
     figs = [plots.fig13_mesh_force(base, out), plots.fig14_gear_centres(base, out)]

@@ -8,7 +8,8 @@ allowed range.
 
 Sections: ``materials``, ``fe`` (mesh and reduction settings), ``shafts``
 (segments, seats, placement), ``gear_defaults`` / ``gears`` / ``gear_pairs``,
-``bearing_defaults`` / ``bearings``, ``engine``, ``crankshaft``, ``load``.
+``bearing_defaults`` / ``bearings``, ``engine``, ``crankshaft``, ``load``,
+``coupling`` (engine-transmission coupling, optional: defaults below).
 The physics parameters of gears, bearings and the engine are kept as SI
 mappings here and turned into the dataclasses of
 ``exudyn_model.excitation`` by ``exudyn_model.train_physics``.
@@ -114,6 +115,43 @@ class RoadLoad:
 
 
 @dataclass(frozen=True)
+class CouplingParams:
+    """Flexible coupling between the crankshaft flange and the input shaft's
+    coupling seat (used by the coupled multibody engine,
+    exudyn_model.engine_coupling_coupled; defaults and their source in
+    docs/train_parameters.md).
+
+    torsional_stiffness [N m/rad] > 0; torsional_damping [N m s/rad] >= 0;
+    radial_stiffness [N/m] > 0 (each lateral direction); axial_stiffness
+    [N/m] > 0; angular_stiffness [N m/rad] > 0 (tilt, each axis). Damping of
+    the radial, axial and angular terms: the torsional time constant
+    torsional_damping / torsional_stiffness times their stiffness.
+    """
+
+    torsional_stiffness: float = 7.0e4
+    torsional_damping: float = 12.0
+    radial_stiffness: float = 5.0e6
+    axial_stiffness: float = 2.0e6
+    angular_stiffness: float = 2.0e4
+
+    _UNITS = {"torsional_stiffness": "Nm_per_rad", "torsional_damping": "Nms_per_rad",
+              "radial_stiffness": "N_per_m", "axial_stiffness": "N_per_m", "angular_stiffness": "Nm_per_rad"}
+
+    def __post_init__(self) -> None:
+        for key, unit in self._UNITS.items():
+            v = getattr(self, key)
+            low_ok = (v >= 0) if key == "torsional_damping" else (v > 0)
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or not low_ok:
+                rng = ">= 0" if key == "torsional_damping" else "> 0"
+                raise ConfigError(f"coupling.{key}_{unit} must be a finite number {rng}, got {v!r}")
+
+    @property
+    def time_constant(self) -> float:
+        """torsional_damping / torsional_stiffness [s]."""
+        return self.torsional_damping / self.torsional_stiffness
+
+
+@dataclass(frozen=True)
 class TrainParams:
     """The whole power train, SI units, validated."""
 
@@ -128,6 +166,7 @@ class TrainParams:
     crankshaft: Mapping[str, Any] = field(default_factory=dict)
     load: RoadLoad = field(default_factory=RoadLoad)
     source: str = "<embedded>"
+    coupling: CouplingParams = field(default_factory=CouplingParams)
 
     def shaft(self, name: str) -> ShaftPlacement:
         for s in self.shafts:
@@ -312,10 +351,12 @@ def parse_train(raw: Mapping[str, Any], source: str = "<dict>") -> TrainParams:
     if "material" in crank:
         crank["material"] = _material_ref(mats, crank["material"], "crankshaft")
     load = _build(RoadLoad, to_si(_table(raw, "load", "train", required=False), "load"), "load")
+    coupling = _build(CouplingParams, to_si(_table(raw, "coupling", "train", required=False), "coupling"),
+                      "coupling")
     train = TrainParams(
         title=str(raw.get("title", "")), materials=_frozen_map(mats), fe=fe, shafts=shafts, gears=gears,
         gear_pairs=pairs, bearings=bearings, engine=_frozen_map(engine), crankshaft=_frozen_map(crank),
-        load=load, source=source,
+        load=load, source=source, coupling=coupling,
     )
     _check_load_seats(train)
     return train

@@ -50,7 +50,11 @@ class ModelOptions:
     governor_integral_time [s]; shaft_damping [s]: stiffness-proportional
     modal damping of FFRF shafts; gravity: on/off (global -y); ffrf_frame:
     floating frame of FFRF shafts, "mean_axis" (default, docs/performance.md)
-    or "interface" (the first seat).
+    or "interface" (the first seat). engine_model: "analytic" (Eq. 1 series of
+    excitation.engine) or "multibody" (exudyn_model.engine_mbs); coupling (multibody
+    only): "two-stage" (the engine run's flange torque as series) or "coupled" (the
+    engine in this system behind a flexible coupling); crankshaft: "rigid" | "ffrf"
+    of the multibody engine (exudyn_model.engine_coupling, docs/engine_mbs.md).
     """
 
     shafts: str = "ffrf"
@@ -68,8 +72,14 @@ class ModelOptions:
     shaft_damping: float = 3e-6
     gravity: bool = False
     ffrf_frame: str = "mean_axis"
+    engine_model: str = "analytic"
+    coupling: str = "two-stage"
+    crankshaft: str = "rigid"
 
     def __post_init__(self) -> None:
+        from exudyn_model.engine_coupling import check_options
+
+        check_options(self.engine_model, self.coupling, self.crankshaft, self.engine)
         if self.shafts not in SHAFT_KINDS:
             raise ValueError(f"shafts must be one of {SHAFT_KINDS}, got {self.shafts!r}")
         if self.engine not in ENGINE_MODES:
@@ -129,7 +139,11 @@ def gear_inertia(gear) -> tuple[float, float, float]:
     return m, Jz, Jx
 
 
-def _engine_series(train, options, op):
+def _engine_series(train, options, op, precomputed=None):
+    if options.engine_model == "multibody":
+        from exudyn_model.engine_coupling import engine_series
+
+        return engine_series(train, options, op, precomputed)
     from exudyn_model.excitation.engine_orders import torque_fourier
     from exudyn_model.excitation.indicator import default_indicator
 
@@ -140,8 +154,11 @@ def _engine_series(train, options, op):
     return t0, a, b
 
 
-def build_train(train: TrainParams, options: ModelOptions = ModelOptions(), progress=None) -> TrainModel:
-    """Build (not assemble) the Exudyn system of `train` (see module docstring)."""
+def build_train(train: TrainParams, options: ModelOptions = ModelOptions(), progress=None,
+                engine_series=None) -> TrainModel:
+    """Build (not assemble) the Exudyn system of `train` (see module docstring).
+    engine_series: a precomputed engine_coupling.EngineTorqueSeries for the
+    two-stage multibody engine (None: run the engine here)."""
     import exudyn as exu
     from exudyn.itemInterface import LoadTorqueVector, MarkerBodyRigid, SensorBody, SensorNode
     from exudyn.utilities import RigidBodyInertia
@@ -226,7 +243,7 @@ def build_train(train: TrainParams, options: ModelOptions = ModelOptions(), prog
         add_bearing_sensor(mbs, brg)
         model.bearings[bm.name] = brg
     # engine torque + governor on the coupling seat of the input shaft, road load on the output shaft
-    _add_loads(model, mbs, LoadTorqueVector, SpinReader, step_updater)
+    _add_loads(model, mbs, LoadTorqueVector, SpinReader, step_updater, engine_series, say)
     _add_spin_lock(model, mbs)
     return model
 
@@ -319,23 +336,29 @@ class _EngineAndGovernor:
         self.log_T.append(T)
 
 
-def _add_loads(model, mbs, LoadTorqueVector, SpinReader, step_updater):
+def _add_loads(model, mbs, LoadTorqueVector, SpinReader, step_updater, precomputed=None, say=None):
     train, op = model.train, model.op
     shaft_in = train.shafts[0]
     coupling = next((s.name for s in shaft_in.geometry.seats if s.kind == "coupling"), shaft_in.geometry.seats[0].name)
     sense_in = 1 if op.shaft_speeds[shaft_in.name] > 0 else -1
-    series = _engine_series(train, model.options, op)
+    series = _engine_series(train, model.options, op, precomputed)
     model.engine_series = series
-    load_in = mbs.AddLoad(LoadTorqueVector(markerNumber=model.shafts[shaft_in.name].seat_markers[coupling],
-                                           loadVector=[0.0, 0.0, sense_in * series[0]]))
     gin = next(g.name for g in train.gears if g.shaft == shaft_in.name)
     model.input_gear = gin
-    reader = SpinReader(mbs, model.gears[gin]["node"])
     J_eq = sum(_polar_inertia(model, s.name) * (op.shaft_speeds[s.name] / op.engine_speed) ** 2
                for s in train.shafts)
-    ctrl = _EngineAndGovernor(model, load_in, reader, series, sense_in, J_eq)
-    step_updater(mbs).add(ctrl)
-    model.records["engine"] = ctrl
+    if model.options.engine_model == "multibody" and model.options.coupling == "coupled":
+        from exudyn_model.engine_coupling_coupled import add_coupled_engine
+
+        add_coupled_engine(model, mbs, coupling, model.shafts[shaft_in.name].seat_markers[coupling], J_eq,
+                           sense_in, progress=say)
+    else:
+        load_in = mbs.AddLoad(LoadTorqueVector(markerNumber=model.shafts[shaft_in.name].seat_markers[coupling],
+                                               loadVector=[0.0, 0.0, sense_in * series[0]]))
+        reader = SpinReader(mbs, model.gears[gin]["node"])
+        ctrl = _EngineAndGovernor(model, load_in, reader, series, sense_in, J_eq)
+        step_updater(mbs).add(ctrl)
+        model.records["engine"] = ctrl
     out_shaft = next(s for s in train.shafts if any(x.name in train.load.load_seats for x in s.geometry.seats))
     model.output_gear = next(g.name for g in train.gears if g.shaft == out_shaft.name)
     sense_out = 1 if op.shaft_speeds[out_shaft.name] > 0 else -1
