@@ -63,6 +63,12 @@ class BearingLaw:
     ball_pass_order: cycles per shaft revolution [-] >= 0 (angle-based;
         needs spin_node in add_bearing); exactly one > 0 if there is ripple.
     rigid: ideal support (constraint) instead of springs (paper Fig. 16 b).
+    stiffness_matrix, damping_matrix: optional full 6x6 global matrices of
+        Eq. 8 (exudyn_model.bearing_bushing.eq8_global) [N/m, N/rad, N m/rad]
+        and [N s/m, N s/rad, N m s/rad]; then add_bearing builds a
+        RigidBodySpringDamper bushing on a rigid seat marker, the diagonal
+        must repeat kxx, kyy, kzz (and cxx, cyy, czz) and tilt_stiffness,
+        tilt_damping stay 0 (the matrix carries the tilt).
     """
 
     kxx: float
@@ -79,6 +85,8 @@ class BearingLaw:
     ball_pass_frequency: float = 0.0
     ball_pass_order: float = 0.0
     rigid: bool = False
+    stiffness_matrix: tuple = ()
+    damping_matrix: tuple = ()
 
     def __post_init__(self):
         for name in ("kxx", "kyy", "cxx", "cyy", "kzz", "czz", "tilt_stiffness", "tilt_damping",
@@ -114,6 +122,29 @@ class BearingLaw:
                                  "ball_pass_frequency [Hz] > 0 or ball_pass_order [-] > 0")
         if self.rigid and self.has_ripple:
             raise ValueError("BearingLaw: a rigid bearing cannot have a stiffness ripple")
+        if len(self.stiffness_matrix) or len(self.damping_matrix):
+            self._check_matrices()
+
+    def _check_matrices(self):
+        from exudyn_model.bearing_bushing import check_matrix
+
+        if self.rigid or self.tilt_stiffness > 0 or self.tilt_damping > 0:
+            raise ValueError("BearingLaw: stiffness_matrix/damping_matrix exclude rigid=True and the scalar "
+                             "tilt_stiffness/tilt_damping (the matrix carries the tilt)")
+        K = check_matrix("stiffness_matrix", self.stiffness_matrix, positive=True)
+        C = check_matrix("damping_matrix", self.damping_matrix if len(self.damping_matrix) else np.zeros((6, 6)),
+                         positive=False)
+        for i, (k, c) in enumerate((("kxx", "cxx"), ("kyy", "cyy"), ("kzz", "czz"))):
+            for name, m in ((k, K), (c, C)):
+                if not math.isclose(m[i, i], getattr(self, name), rel_tol=1e-12, abs_tol=0.0):
+                    raise ValueError(f"BearingLaw: the matrix diagonal [{i}, {i}] = {m[i, i]!r} must equal "
+                                     f"{name} = {getattr(self, name)!r}")
+        object.__setattr__(self, "stiffness_matrix", tuple(map(tuple, K)))
+        object.__setattr__(self, "damping_matrix", tuple(map(tuple, C)))
+
+    @property
+    def has_matrix(self) -> bool:
+        return len(self.stiffness_matrix) > 0
 
     @property
     def has_ripple(self) -> bool:
@@ -196,7 +227,8 @@ def tilt_split(law: BearingLaw, arm):
 def add_bearing(mbs, seat_marker, law: BearingLaw, ground_position=None, spin_node=None,
                 tilt_markers=None):
     """Add a ball-bearing bushing (or ideal support) between ``seat_marker``
-    (position or rigid marker of the shaft seat) and the ground.
+    (position or rigid marker of the shaft seat; rigid for a law with
+    stiffness_matrix, see exudyn_model.bearing_bushing) and the ground.
 
     ground_position: global point [m] of the bearing centre; default: the
     seat marker's reference position (zero force in the reference state).
@@ -232,6 +264,10 @@ def add_bearing(mbs, seat_marker, law: BearingLaw, ground_position=None, spin_no
             visualization=VObjectConnectorCartesianSpringDamper(show=False)))
 
     mg = ground_marker(p0)
+    if law.has_matrix:
+        from exudyn_model.bearing_bushing import add_bushing
+
+        return add_bushing(mbs, seat_marker, law, p0, spin_node)
     if law.rigid:
         obj = mbs.AddObject(ObjectJointSpherical(markerNumbers=[mg, seat_marker],
                                                  constrainedAxes=[1, 1, int(law.locating)],
@@ -326,17 +362,25 @@ def add_bearing_sensor(mbs, bearing: Bearing, store=True):
     from exudyn.itemInterface import SensorObject
 
     OV = exu.OutputVariableType
-    bearing.sensors = [mbs.AddSensor(SensorObject(objectNumber=o, outputVariableType=OV.Force,
-                                                  storeInternal=store))
+    ov = _force_output(bearing)
+    bearing.sensors = [mbs.AddSensor(SensorObject(objectNumber=o, outputVariableType=ov, storeInternal=store))
                        for o in bearing.objects]
     return bearing.sensors
 
 
+def _force_output(bearing: Bearing):
+    # the RigidBodySpringDamper bushing has its ground marker (global axes) first: local = global
+    import exudyn as exu
+
+    OV = exu.OutputVariableType
+    return OV.ForceLocal if bearing.kind == "bushing" else OV.Force
+
+
 # sign that turns the raw Force output into the load the shaft exerts on the
 # bearing (measured, tests/test_connectors.py::test_bearing_static_deflection):
-# CartesianSpringDamper reports k (p_seat - p_ground), JointSpherical the
-# reaction on the seat.
-_SENSOR_SIGN = {"cartesian": 1.0, "tilt": 1.0, "rigid": -1.0}
+# CartesianSpringDamper and RigidBodySpringDamper report k (p_seat - p_ground),
+# JointSpherical the reaction on the seat.
+_SENSOR_SIGN = {"cartesian": 1.0, "tilt": 1.0, "rigid": -1.0, "bushing": 1.0}
 
 
 def support_force(mbs, bearing: Bearing):
@@ -354,8 +398,6 @@ def support_force(mbs, bearing: Bearing):
 def support_force_now(mbs, bearing: Bearing):
     """Current bearing load [Fx, Fy, Fz] [N] (same convention as
     support_force; e.g. after a static solve)."""
-    import exudyn as exu
-
-    OV = exu.OutputVariableType
-    f = sum(np.asarray(mbs.GetObjectOutput(o, OV.Force), float)[:3] for o in bearing.objects)
+    ov = _force_output(bearing)
+    f = sum(np.asarray(mbs.GetObjectOutput(o, ov), float)[:3] for o in bearing.objects)
     return _SENSOR_SIGN[bearing.kind] * f

@@ -1,0 +1,128 @@
+"""Ball-bearing bushing with the full stiffness and damping matrices of paper
+Eq. 8 (radial, axial and tilting terms with their cross coupling, Eq. 10).
+
+The bearing model (``excitation.ball_bearing.tangent_matrices``) gives 5x5
+matrices in bearing coordinates ``q_b = (x_a, y, z, theta_y, theta_z)``
+(axial first, the two radial directions, the tilts about them; right-handed).
+In the train the bearing axis is the global z axis and the bearing's y, z are
+the global x, y (``exudyn_model.train._bearing_law``), a proper rotation
+``e_xa -> e_Z, e_y -> e_X, e_z -> e_Y``; so the 6x6 global matrix in
+``(u_X, u_Y, u_Z, theta_X, theta_Y, theta_Z)`` is the same matrix with its
+indices permuted, ``K6[P[i], P[j]] = K5[i, j]`` with ``P = (2, 0, 1, 3, 4)``,
+and no stiffness about the spin axis.
+
+Exudyn realisation: ``ObjectConnectorRigidBodySpringDamper`` between a rigid
+ground marker (first, so forces are in global axes) and the rigid seat marker,
+non-intrinsic formulation: the relative rotation is decomposed as Tait-Bryan
+angles x-y-z of ``A_ground^T A_seat``, whose first two are the global tilts of
+the seat also when it spins (the large spin angle is the last rotation and
+meets zero stiffness). The damping acts on the relative angular velocity,
+whose x, y components are the tilt rate plus ``omega_spin`` times the tilt: a
+spurious cross-coupled damping torque of ``c_t omega / k_t`` of the elastic
+tilt torque, 0.1-0.3 % with the Eq. 6/8 values of the paper train at
+2000 r/min (c_t ~ 1-3 N m s/rad, k_t ~ 3e5-8e5 N m/rad; docs/connectors.md).
+
+The ball-pass ripple (Fig. 10) scales both matrices by ``r(phi)`` once per
+time step, as ``bearing_connector`` does for the Cartesian bushing.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+BEARING_TO_GLOBAL = (2, 0, 1, 3, 4)  # global index of bearing coordinate (x_a, y, z, theta_y, theta_z)
+
+
+def eq8_global(m5) -> np.ndarray:
+    """6x6 global matrix from the 5x5 bearing matrix of Eq. 8 (see module docstring);
+    row/column 5 (spin) is zero."""
+    m5 = np.asarray(m5, float)
+    if m5.shape != (5, 5) or not np.all(np.isfinite(m5)):
+        raise ValueError(f"eq8_global: need a finite 5x5 matrix, got shape {m5.shape}")
+    m6 = np.zeros((6, 6))
+    p = np.array(BEARING_TO_GLOBAL)
+    m6[np.ix_(p, p)] = m5
+    return m6
+
+
+def check_matrix(name: str, m6, positive: bool) -> np.ndarray:
+    """Validate a 6x6 bushing matrix: finite, symmetric (1e-9 relative), no
+    spin-axis terms, positive semi-definite; positive also requires k_XX, k_YY > 0."""
+    m = np.asarray(m6, float)
+    if m.shape != (6, 6) or not np.all(np.isfinite(m)):
+        raise ValueError(f"BearingLaw.{name} must be a finite 6x6 matrix, got shape {m.shape}")
+    scale = max(np.abs(m).max(), 1e-300)
+    if np.abs(m - m.T).max() > 1e-9 * scale:
+        raise ValueError(f"BearingLaw.{name} must be symmetric")
+    if np.any(m[5] != 0) or np.any(m[:, 5] != 0):
+        raise ValueError(f"BearingLaw.{name}: row and column 5 (spin about z) must be 0 (a bearing "
+                         "does not resist the spin)")
+    if np.linalg.eigvalsh(0.5 * (m + m.T)).min() < -1e-9 * scale:
+        raise ValueError(f"BearingLaw.{name} must be positive semi-definite")
+    if positive and (m[0, 0] <= 0 or m[1, 1] <= 0):
+        raise ValueError(f"BearingLaw.{name}: radial entries [0, 0], [1, 1] must be > 0 N/m")
+    return 0.5 * (m + m.T)
+
+
+def add_bushing(mbs, seat_marker, law, p0, spin_node=None):
+    """RigidBodySpringDamper bushing for ``law.stiffness_matrix`` /
+    ``law.damping_matrix`` between a ground point p0 [m] and the rigid
+    ``seat_marker``; returns a bearing_connector.Bearing of kind "bushing"."""
+    from exudyn.itemInterface import (ObjectGround, MarkerBodyRigid, ObjectConnectorRigidBodySpringDamper,
+                                      VObjectGround, VObjectConnectorRigidBodySpringDamper)
+    from exudyn_model.bearing_connector import Bearing
+    from exudyn_model.connectors import step_updater
+
+    og = mbs.AddObject(ObjectGround(referencePosition=[float(x) for x in p0], visualization=VObjectGround(show=False)))
+    mg = mbs.AddMarker(MarkerBodyRigid(bodyNumber=og))
+    K, C = np.asarray(law.stiffness_matrix, float), np.asarray(law.damping_matrix, float)
+    obj = mbs.AddObject(ObjectConnectorRigidBodySpringDamper(
+        markerNumbers=[mg, seat_marker], stiffness=K.tolist(), damping=C.tolist(), useIntrinsicFormulation=False,
+        visualization=VObjectConnectorRigidBodySpringDamper(show=False)))
+    b = Bearing(law, "bushing", [obj], [mg], seat_marker)
+    if law.has_ripple:
+        upd = _BushingStepUpdate(mbs, b, K, C, spin_node)
+        upd.apply(mbs, upd.phase0(mbs))
+        step_updater(mbs).add(upd)
+    return b
+
+
+class _BushingStepUpdate:
+    """Per-step ripple r(phi) of both 6x6 matrices (phase as in bearing_connector)."""
+
+    def __init__(self, mbs, bearing, K, C, spin_node):
+        from exudyn_model.bearing_connector import _BearingStepUpdate
+
+        self._phase = _BearingStepUpdate(mbs, bearing, [], spin_node)  # phase logic only
+        self.obj, self.K, self.C = bearing.obj, K, C
+        self.harm = self._phase.harm
+
+    def phase0(self, mbs):
+        return self._phase.phase0(mbs)
+
+    def refresh(self, mbs, configuration):
+        p = self._phase
+        if p.reader is None:
+            self.apply(mbs, 2.0 * math.pi * p.f_bp * mbs.systemData.GetTime(configuration))
+        else:
+            self.apply(mbs, p.order * p.reader.angle_rate(mbs, configuration)[0])
+
+    def apply(self, mbs, phase):
+        r = 1.0
+        for n, (a, ps) in self.harm:
+            r += a * math.cos(n * phase + ps)
+        mbs.SetObjectParameter(self.obj, "stiffness", (r * self.K).tolist())
+        mbs.SetObjectParameter(self.obj, "damping", (r * self.C).tolist())
+
+    def __call__(self, mbs, t, h):
+        p = self._phase
+        if p.reader is None:
+            phase = 2.0 * math.pi * p.f_bp * t
+        else:
+            th, w = p.reader.angle_rate(mbs)
+            dth = h * w
+            if abs(p.order * dth) > 0.5 * math.pi:  # not a resolved time step (static solve)
+                dth = 0.0
+            phase = p.order * (th + dth)
+        self.apply(mbs, phase)

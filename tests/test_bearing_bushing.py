@@ -1,0 +1,143 @@
+"""Full-matrix bearing bushing (exudyn_model.bearing_bushing).
+
+References: Hooke's law with the full 6x6 matrix, u = K^-1 f (linear algebra,
+numpy.linalg.solve); the rank of Eq. 8 for a single-row angular-contact bearing
+(all contact normals pass through the pressure centre on the axis at r tan(alpha)
+from the bearing plane: Harris & Kotzalas, Rolling Bearing Analysis, 5th ed.,
+ch. 1; the zero-stiffness motion is the tilt about that point).
+"""
+import math
+
+import numpy as np
+import pytest
+
+exu = pytest.importorskip("exudyn")
+from exudyn.itemInterface import (CoordinateConstraint, LoadForceVector, LoadTorqueVector,  # noqa: E402
+                                  MarkerBodyRigid, MarkerNodeCoordinate, NodePointGround, NodeRigidBodyEP,
+                                  NodeRigidBodyRxyz, ObjectRigidBody, SensorNode)
+from exudyn.utilities import InertiaCylinder  # noqa: E402
+
+from exudyn_model.bearing_bushing import eq8_global  # noqa: E402
+from exudyn_model.bearing_connector import BearingLaw, add_bearing, add_bearing_sensor, support_force_now  # noqa: E402
+
+OV = exu.OutputVariableType
+W_2000 = 2000.0 * 2.0 * math.pi / 60.0
+F = np.array([2000.0, -9000.0, 500.0])   # N
+M = np.array([30.0, -50.0, 0.0])          # N m
+
+
+def _matrices():
+    """A full-rank, coupled 6x6 (radial cross term, radial-tilt and axial-tilt coupling)."""
+    K = np.diag([2.3e8, 3.3e8, 2.7e8, 8.0e5, 5.5e5, 0.0])
+    K[0, 1] = K[1, 0] = -2.4e7
+    K[0, 4] = K[4, 0] = -1.1e6
+    K[1, 3] = K[3, 1] = 1.6e6
+    K[2, 3] = K[3, 2] = -1.4e6
+    C = 4e-6 * K
+    return K, C
+
+
+def _law(K, C, **kw):
+    return BearingLaw(kxx=K[0, 0], kyy=K[1, 1], kzz=K[2, 2], cxx=C[0, 0], cyy=C[1, 1], czz=C[2, 2], locating=True,
+                      stiffness_matrix=K, damping_matrix=C, **kw)
+
+
+def _body_on_bushing(law, node):
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    inert = InertiaCylinder(7850.0, 0.3, 0.04, axis=2)
+    n = mbs.AddNode(node)
+    b = mbs.AddObject(ObjectRigidBody(nodeNumber=n, mass=inert.mass, inertia=inert.GetInertia6D()))
+    mk = mbs.AddMarker(MarkerBodyRigid(bodyNumber=b))
+    br = add_bearing(mbs, mk, law)
+    add_bearing_sensor(mbs, br)
+    mbs.AddLoad(LoadForceVector(markerNumber=mk, loadVector=list(F)))
+    mbs.AddLoad(LoadTorqueVector(markerNumber=mk, loadVector=list(M)))
+    return SC, mbs, n, br
+
+
+def test_static_deflection_is_hookes_law_with_the_full_matrix():
+    """Static: (u, tilt) = K[:5, :5]^-1 (F, M_x, M_y) to 1e-9, spin held by a constraint;
+    the support force is the applied force (global axes, bearing-load sign)."""
+    K, C = _matrices()
+    SC, mbs, n, br = _body_on_bushing(_law(K, C), NodeRigidBodyRxyz(referenceCoordinates=[0.1, 0.2, 0.3, 0, 0, 0]))
+    g = mbs.AddNode(NodePointGround())
+    mbs.AddObject(CoordinateConstraint(markerNumbers=[mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=g, coordinate=0)),
+                                                      mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=n, coordinate=5))]))
+    mbs.Assemble()
+    s = exu.SimulationSettings()
+    s.staticSolver.verboseMode = 0
+    s.staticSolver.newton.relativeTolerance = 1e-12
+    mbs.SolveStatic(s)
+    q = np.asarray(mbs.GetNodeOutput(n, OV.Coordinates))[:5]
+    ref = np.linalg.solve(K[:5, :5], np.r_[F, M[:2]])
+    np.testing.assert_allclose(q, ref, rtol=1e-9, atol=1e-15)
+    np.testing.assert_allclose(support_force_now(mbs, br), F, rtol=1e-9)
+
+
+def test_tilt_stiffness_survives_the_spin():
+    """Spinning at 2000 r/min (Euler-parameter node, as the FFRF frames): after the start
+    transient has decayed, displacement and axis tilt equal the static Hooke solution.
+    Tolerance 1 %: the damping acts on the angular velocity, whose x, y part includes
+    omega * tilt (module docstring), a steady error of about c_t omega / k_t = 4e-6 * 209
+    = 0.08 %; with the intrinsic (rotation-vector) formulation the large spin angle would
+    mix into the tilt terms and the error would be of order one."""
+    K, C = _matrices()
+    C = 3e-5 * K   # more damping: the transient dies within the run; c_t omega / k_t = 0.6 %
+    node = NodeRigidBodyEP(referenceCoordinates=[0.1, 0.2, 0.3, 1, 0, 0, 0],
+                           initialVelocities=[0, 0, 0] + list(0.5 * np.array([0, 0, 0, W_2000])))
+    SC, mbs, n, br = _body_on_bushing(_law(K, C), node)
+    mbs.Assemble()
+    # EP velocities: d(ep)/dt = 0.5 G^T omega_local; for ep = (1,0,0,0) and omega = W e_z: (0,0,0,W/2)
+    s = exu.SimulationSettings()
+    s.timeIntegration.endTime = 0.08
+    s.timeIntegration.numberOfSteps = 8000
+    s.timeIntegration.verboseMode = 0
+    s.timeIntegration.newton.relativeTolerance = 1e-8
+    s.timeIntegration.generalizedAlpha.spectralRadius = 0.6
+    mbs.SolveDynamic(s)
+    u = np.asarray(mbs.GetNodeOutput(n, OV.Displacement))
+    A = np.asarray(mbs.GetNodeOutput(n, OV.RotationMatrix)).reshape(3, 3)
+    tilt = np.array([-A[1, 2], A[0, 2]])
+    ref = np.linalg.solve(K[:5, :5], np.r_[F, M[:2]])
+    np.testing.assert_allclose(u, ref[:3], rtol=1e-2)
+    np.testing.assert_allclose(tilt, ref[3:], rtol=1e-2)
+    w = np.asarray(mbs.GetNodeOutput(n, OV.AngularVelocity))
+    assert w[2] == pytest.approx(W_2000, rel=1e-3)   # it really spins (> 2 revolutions)
+
+
+def test_eq8_of_an_angular_contact_bearing_has_rank_three():
+    """Eq. 8 as printed for one row of balls: every contact normal passes through the
+    pressure centre, so tilt about it (u_y = r tan(alpha) theta_z) costs no energy:
+    rank 3 of 5. Mapped to global axes the null motion is the same tilt."""
+    from exudyn_model.excitation.ball_bearing import eq8_b_matrix
+
+    z, alpha, r = 15, math.radians(35.0), 0.07
+    B = eq8_b_matrix(z, alpha, r)
+    assert np.linalg.matrix_rank(B, tol=1e-9 * np.abs(B).max()) == 3
+    null = np.array([0.0, r * math.tan(alpha), 0.0, 0.0, 1.0])   # (x_a, y, z, theta_y, theta_z)
+    assert np.abs(B @ null).max() < 1e-12 * np.abs(B).max()
+    G = eq8_global(B)
+    assert np.abs(G[:5, :5] @ np.array([r * math.tan(alpha), 0, 0, 0, 1.0])).max() < 1e-12 * np.abs(B).max()
+
+
+def test_bad_matrices_are_refused():
+    K, C = _matrices()
+    with pytest.raises(ValueError, match="symmetric"):
+        Kb = K.copy()
+        Kb[0, 1] += 1e6
+        _law(Kb, C)
+    with pytest.raises(ValueError, match="spin"):
+        Kb = K.copy()
+        Kb[5, 5] = 1.0
+        _law(Kb, C)
+    with pytest.raises(ValueError, match="diagonal"):
+        BearingLaw(kxx=1.0, kyy=K[1, 1], kzz=K[2, 2], locating=True, stiffness_matrix=K)
+    with pytest.raises(ValueError, match="semi-definite"):
+        Kb = K.copy()
+        Kb[3, 3] = -1.0
+        _law(Kb, C)
+    with pytest.raises(ValueError, match="tilt"):
+        _law(K, C, tilt_stiffness=1e5)
+    with pytest.raises(ValueError, match="5x5"):
+        eq8_global(np.eye(4))
