@@ -16,6 +16,8 @@ case into the next:
   ffrf-interface  (only with --baseline) FFRF with the pre-fix settings: floating frame
                on the first seat (``add_shaft(frame="interface")``), four-node seat
                position markers, Exudyn's modifiedNewtonContractivity 0.5
+  ffrf-full-boundary  (only with --baseline) FFRF with the classic Craig-Bampton basis
+               ([fe] boundary = "full": six static modes at every seat) instead of "loaded"
 
 Printed per case: steps/s (wall and CPU time of SolveDynamic), wall seconds
 per simulated second, Newton iterations per step, steps per Jacobian, build
@@ -38,7 +40,7 @@ for _v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 CASES = ("ffrf", "rigid", "ffrf-python")
-BASELINE_CASES = ("ffrf-interface",)
+BASELINE_CASES = ("ffrf-interface", "ffrf-full-boundary")
 
 
 def _patch_baseline() -> None:
@@ -110,7 +112,12 @@ def worker(case: str, t_end: float, step: float) -> dict:
 
     exu.MainSystem.SolveDynamic = timed_solve
     kind = "rigid" if case == "rigid" else "ffrf"
-    model = build_train(load_train(), ModelOptions(shafts=kind))
+    train = load_train()
+    if case == "ffrf-full-boundary":  # classic Craig-Bampton: all six masters of every seat
+        import dataclasses
+
+        train = dataclasses.replace(train, fe=dataclasses.replace(train.fe, boundary="full"))
+    model = build_train(train, ModelOptions(shafts=kind))
     t_build = time.perf_counter() - t0
     st = simulate.SolverSettings(t_end=t_end, step=step, output_step=max(2e-5, step))
     t1 = time.perf_counter()
@@ -141,13 +148,13 @@ def main(argv=None) -> None:
     p.add_argument("--step", type=float, default=1e-5, help="time step [s]")
     p.add_argument("--repeat", type=int, default=1, help="runs per case, best is reported")
     p.add_argument("--cases", nargs="+", default=list(CASES), choices=CASES + BASELINE_CASES)
-    p.add_argument("--baseline", action="store_true", help="also run the pre-fix FFRF configuration")
+    p.add_argument("--baseline", action="store_true", help="also run the pre-fix FFRF configurations (ffrf-interface, ffrf-full-boundary)")
     p.add_argument("--worker", help=argparse.SUPPRESS)
     a = p.parse_args(argv)
     if a.worker:
         print(json.dumps(worker(a.worker, a.t_end, a.step)))
         return
-    cases = list(a.cases) + (["ffrf-interface"] if a.baseline and "ffrf-interface" not in a.cases else [])
+    cases = list(a.cases) + [c for c in BASELINE_CASES if a.baseline and c not in a.cases]
     rows = []
     for case in cases:
         best = None
@@ -157,14 +164,14 @@ def main(argv=None) -> None:
                 best = r
         rows.append(best)
         print(f"  {case}: done ({best['wall']:.1f} s solve)", file=sys.stderr, flush=True)
-    head = (f"{'case':16s} {'steps/s':>8s} {'steps/s':>8s} {'wall s':>8s} {'it/':>5s} {'steps/':>7s} "
+    head = (f"{'case':18s} {'steps/s':>8s} {'steps/s':>8s} {'wall s':>8s} {'it/':>5s} {'steps/':>7s} "
             f"{'build':>6s} {'preload':>7s} {'peak':>7s}")
     print(f"default train, 2000 r/min, h = {a.step:g} s, {a.t_end:g} s simulated, one thread")
     print(head)
-    print(f"{'':16s} {'(wall)':>8s} {'(CPU)':>8s} {'per s':>8s} {'step':>5s} {'Jac':>7s} {'[s]':>6s} {'[s]':>7s} "
+    print(f"{'':18s} {'(wall)':>8s} {'(CPU)':>8s} {'per s':>8s} {'step':>5s} {'Jac':>7s} {'[s]':>6s} {'[s]':>7s} "
           f"{'[MB]':>7s}")
     for r in rows:
-        print(f"{r['case']:16s} {r['sps_wall']:8.0f} {r['sps_cpu']:8.0f} {r['wall_per_s']:8.1f} {r['it_per_step']:5.2f} "
+        print(f"{r['case']:18s} {r['sps_wall']:8.0f} {r['sps_cpu']:8.0f} {r['wall_per_s']:8.1f} {r['it_per_step']:5.2f} "
               f"{r['steps_per_jac']:7.1f} {r['build']:6.1f} {r['preload']:7.1f} {r['peak_mb']:7.0f}"
               + ("" if r["completed"] else "  (did not complete)"))
     by = {r["case"]: r for r in rows}
