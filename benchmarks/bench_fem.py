@@ -5,7 +5,11 @@
 Targets on the 2-core reference machine: all four shafts (three transmission
 shafts and the crankshaft) cold under 60 s in total, cached loads under 1 s in
 total, peak memory under 4 GB. Each shaft runs in a fresh process so that its
-peak resident memory is its own. Run by hand; prints, asserts nothing.
+peak resident memory is its own. Run by hand; prints, asserts nothing. The
+header names the sparse-solver backend (fem/sparse_solve.py; POWERTRAIN_SOLVER
+selects another) and the 1-minute load average before each phase: on the shared
+machine the wall times scale with the load; the CPU time (all threads of the
+job, time.process_time) is much less sensitive to it.
 """
 from __future__ import annotations
 
@@ -27,11 +31,11 @@ def _shaft_job(config, name, cache_dir, q):
     from exudyn_model.shafts import reduce_train_shaft, reduction_settings
 
     train = load_train(config)
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     r = reduce_train_shaft(train, name)
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # MiB (Linux: KiB)
-    q.put(dict(name=name, wall=wall, cached=r.from_cache, timings=dict(r.timings), nodes=r.mesh.n_nodes,
+    q.put(dict(name=name, wall=wall, cpu=cpu, cached=r.from_cache, timings=dict(r.timings), nodes=r.mesh.n_nodes,
                modes=r.model.n_modes, peak=peak, settings=str(reduction_settings(train))))
 
 
@@ -42,11 +46,11 @@ def _crank_job(config, cache_dir, q):
     from exudyn_model.params import load_train
 
     _, geometry, _ = engine_from_train(load_train(config))
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     r = reduce_crankshaft(geometry)
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-    q.put(dict(name="crankshaft", wall=wall, cached=r.from_cache, timings=dict(r.timings), nodes=r.mesh.n_nodes,
+    q.put(dict(name="crankshaft", wall=wall, cpu=cpu, cached=r.from_cache, timings=dict(r.timings), nodes=r.mesh.n_nodes,
                modes=r.model.n_modes, peak=peak, settings=""))
 
 
@@ -66,17 +70,22 @@ def main(argv=None):
     a = ap.parse_args(argv)
     from exudyn_model.params import load_train
 
+    from fem.sparse_solve import backend
+
     names = [s.name for s in load_train(a.config).shafts]
+    print(f"sparse solver backend: {backend()}")
     with tempfile.TemporaryDirectory() as cache_dir:
         for phase in ("cold", "cached"):
+            load = os.getloadavg()[0]
             rows = [_run(_shaft_job, (a.config, n, cache_dir)) for n in names]
             rows.append(_run(_crank_job, (a.config, cache_dir)))
-            print(f"\n{phase}:")
-            print(f"{'shaft':14s} {'nodes':>7s} {'modes':>5s} {'wall s':>8s} {'peak MiB':>9s}  steps")
+            print(f"\n{phase} (load average before: {load:.2f}):")
+            print(f"{'shaft':14s} {'nodes':>7s} {'modes':>5s} {'wall s':>8s} {'cpu s':>8s} {'peak MiB':>9s}  steps")
             for r in rows:
                 steps = ", ".join(f"{k} {v:.2f}" for k, v in r["timings"].items())
-                print(f"{r['name']:14s} {r['nodes']:7d} {r['modes']:5d} {r['wall']:8.2f} {r['peak']:9.0f}  {steps}")
-            print(f"{'total':14s} {'':7s} {'':5s} {sum(r['wall'] for r in rows):8.2f} "
+                print(f"{r['name']:14s} {r['nodes']:7d} {r['modes']:5d} {r['wall']:8.2f} {r['cpu']:8.2f} "
+                      f"{r['peak']:9.0f}  {steps}")
+            print(f"{'total':14s} {'':7s} {'':5s} {sum(r['wall'] for r in rows):8.2f} {sum(r['cpu'] for r in rows):8.2f} "
                   f"{max(r['peak'] for r in rows):9.0f}  (targets: cold < 60 s, cached < 1 s, peak < 4096 MiB)")
 
 

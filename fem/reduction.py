@@ -263,7 +263,9 @@ def craig_bampton(K: sp.spmatrix, M: sp.spmatrix, nodes: np.ndarray,
         Mii = (T.T @ M @ T).tocsr()[i_dofs][:, i_dofs].tocsc()
         op = spla.LinearOperator(Kii.shape, matvec=solve, dtype=float)
         v0 = np.random.default_rng(7).standard_normal(Kii.shape[0])  # fixed start: reproducible
-        w2, phi = spla.eigsh(Kii, k=n_eigenmodes, M=Mii, sigma=0.0, which="LM", OPinv=op, v0=v0)
+        # tol 1e-10: eigenvalues within 2e-15 and subspaces within 1e-12 of the default tol=0
+        # (machine precision), with 15-20 % fewer solves (docs/performance.md, "FE reduction speed")
+        w2, phi = spla.eigsh(Kii, k=n_eigenmodes, M=Mii, sigma=0.0, which="LM", OPinv=op, v0=v0, tol=1e-10)
         order = np.argsort(w2)
         w2, phi = w2[order], phi[:, order]
         phi /= np.sqrt(np.einsum("ij,ij->j", phi, Mii @ phi))  # mass-normalized
