@@ -114,13 +114,11 @@ def _exudyn_arrays(nodes, K, M, Psi, stiffness_reduced=None) -> dict[str, np.nda
 
 def ffrf_precompute(mesh, K, M, cb) -> dict[str, np.ndarray]:
     """Exudyn's FFRF reduced-order precomputations (mass-weighted mode
-    projections), computed once from the full matrices; an `extra` product
-    for :func:`fem.pipeline.reduce_shaft`. Holds the mean-axis frame arrays
-    (``frameType = "mean_axis"``) and, prefixed ``interface_``, those of the
-    reference-interface frame (whose mode basis is ``cb.mode_basis``)."""
+    projections) of the mean-axis frame (``frameType = "mean_axis"``),
+    computed once from the full matrices; an `extra` product for
+    :func:`fem.pipeline.reduce_shaft`. (The reference-interface frame, an A/B
+    option, is computed on demand by :func:`ffrf_arrays`.)"""
     out = _exudyn_arrays(mesh.nodes, K, M, mean_axis_basis(mesh.nodes, M, cb.mode_basis))
-    hcb = _exudyn_arrays(mesh.nodes, K, M, cb.mode_basis)
-    out.update({_IF + k: v for k, v in hcb.items() if k not in ("modeBasis", "xRef")})
     out["frameType"] = np.asarray("mean_axis")
     return out
 
@@ -129,7 +127,9 @@ def ffrf_arrays(reduced: ReducedShaft, frame: str = "mean_axis") -> dict[str, np
     """The FFRF precomputations of `reduced` for the floating frame `frame`
     ("mean_axis" | "interface"). A cache entry written before the mean-axis
     frame existed holds interface-frame arrays only; then the mean-axis
-    arrays are computed here from the mesh's mass matrix (~2 s per shaft)."""
+    arrays are computed here from the mesh's mass matrix (~2 s per shaft).
+    The interface-frame arrays (an A/B option) are computed here on demand in
+    the same way unless the cache entry holds them."""
     if frame not in FFRF_FRAMES:
         raise ValueError(f"frame must be one of {FFRF_FRAMES}, got {frame!r}")
     a = reduced.extra.get("ffrf")
@@ -148,9 +148,15 @@ def ffrf_arrays(reduced: ReducedShaft, frame: str = "mean_axis") -> dict[str, np
         return _exudyn_arrays(mesh.nodes, None, M, Psi, stiffness_reduced=a["stiffnessMatrixReduced"])
     if not new:
         return {k: a[k] for k in (*_FFRF_ARRAYS, "infoList", "totalMass")}
-    out = {k: a[_IF + k] for k in (*_FFRF_ARRAYS, "infoList", "totalMass") if k not in ("modeBasis", "xRef")}
-    out["modeBasis"], out["xRef"] = np.asarray(reduced.model.mode_basis), a["xRef"]
-    return out
+    if _IF + "Mtt" in a:  # cache entries of pipeline version 2 carry them
+        out = {k: a[_IF + k] for k in (*_FFRF_ARRAYS, "infoList", "totalMass") if k not in ("modeBasis", "xRef")}
+        out["modeBasis"], out["xRef"] = np.asarray(reduced.model.mode_basis), a["xRef"]
+        return out
+    from fem.assembly import assemble_mass
+
+    M = assemble_mass(reduced.mesh, reduced.geometry.material.density)
+    return _exudyn_arrays(reduced.mesh.nodes, None, M, np.asarray(reduced.model.mode_basis),
+                          stiffness_reduced=reduced.model.stiffness_reduced)
 
 
 def _ffrf_interface(arrays, stiffness_scale: float):
