@@ -1,6 +1,6 @@
 """The steady 2000 r/min case of the paper (section 5.2), figures and summary.
 
-    python cases/run_2000rpm.py [--config FILE.toml] [--out DIR] [--shafts ffrf|rigid] [--t-end S] [--step S]
+    python cases/run_2000rpm.py [--config FILE.toml] [--out DIR] [--shafts ffrf|rigid] [--t-end S] [--step S] [--rel-tol X]
                                 [--engine analytic|multibody] [--coupling two-stage|coupled]
                                 [--crankshaft rigid|ffrf]
 
@@ -76,6 +76,9 @@ def main(argv=None) -> int:
     ap.add_argument("--t-end", type=float, default=0.2,
                     help="simulated time per run [s]; the last 60 %% is the steady window (default: %(default)s)")
     ap.add_argument("--step", type=float, default=1e-5, help="time step [s] (default: %(default)s)")
+    ap.add_argument("--rel-tol", type=float, default=1e-5,
+                    help="Newton relative tolerance (default: %(default)s; 1e-4 is 17 %% faster and within 2 N "
+                         "RMS with the analytic engine, too coarse for the multibody engine)")
     ap.add_argument("--variants", default=",".join(VARIANTS),
                     help="comma-separated runs among " + ", ".join(VARIANTS) + " (default: all)")
     ap.add_argument("--contact-loss", action="store_true", help="teeth may separate (F = 0)")
@@ -101,7 +104,7 @@ def main(argv=None) -> int:
         return 2
     try:
         train = load_train(a.config)
-        settings = SolverSettings(t_end=a.t_end, step=a.step)
+        settings = SolverSettings(t_end=a.t_end, step=a.step, relative_tolerance=a.rel_tol)
         base_opts = ModelOptions(shafts=a.shafts, contact_loss=a.contact_loss, engine_model=a.engine,
                                  coupling=a.coupling, crankshaft=a.crankshaft)
     except (ConfigError, ValueError) as e:

@@ -26,7 +26,16 @@ MIN_STEPS_PER_MESH_PERIOD = 20
 class SolverSettings:
     """t_end [s] > 0; step [s] > 0; spectral_radius in [0, 1];
     relative_tolerance, absolute_tolerance: Newton tolerances (> 0);
-    output_step [s]: sensor sampling period (>= step)."""
+    output_step [s]: sensor sampling period (>= step).
+
+    relative_tolerance 1e-5 (Exudyn: residual reduction per step; the absolute
+    one never governs here). Measured on the default train over 0.01 s against
+    relTol 1e-7: mesh forces 0.2 / 0.3 N RMS off at 1e-5, 1.6 / 2.0 N at 1e-4
+    (17 % faster; 1 % of the time-step error at h = 1e-5 s), 50 N at 1e-3. The
+    default stays 1e-5 because the multibody engine (alone or coupled) needs it:
+    at 1e-4 its rigid-crank flange torque is 5.7 % RMS off the analytic one
+    (docs/performance.md, section 0). For parameter studies of the train with the
+    analytic engine, 1e-4 is a sound choice (``run_2000rpm.py --rel-tol 1e-4``)."""
 
     t_end: float = 0.2
     step: float = 1e-5
