@@ -27,8 +27,6 @@ time step, as ``bearing_connector`` does for the Cartesian bushing.
 """
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 BEARING_TO_GLOBAL = (2, 0, 1, 3, 4)  # global index of bearing coordinate (x_a, y, z, theta_y, theta_z)
@@ -82,47 +80,25 @@ def add_bushing(mbs, seat_marker, law, p0, spin_node=None):
         visualization=VObjectConnectorRigidBodySpringDamper(show=False)))
     b = Bearing(law, "bushing", [obj], [mg], seat_marker)
     if law.has_ripple:
-        upd = _BushingStepUpdate(mbs, b, K, C, spin_node)
+        upd = _step_update_class()(mbs, b, K, C, spin_node)
         upd.apply(mbs, upd.phase0(mbs))
         step_updater(mbs).add(upd)
     return b
 
 
-class _BushingStepUpdate:
-    """Per-step ripple r(phi) of both 6x6 matrices (phase as in bearing_connector)."""
+def _step_update_class():
+    from exudyn_model.bearing_connector import _BearingStepUpdate
 
-    def __init__(self, mbs, bearing, K, C, spin_node):
-        from exudyn_model.bearing_connector import _BearingStepUpdate
+    class _BushingStepUpdate(_BearingStepUpdate):
+        """Per-step ripple r(phi) of both 6x6 matrices (phase as in bearing_connector)."""
 
-        self._phase = _BearingStepUpdate(mbs, bearing, [], spin_node)  # phase logic only
-        self.obj, self.K, self.C = bearing.obj, K, C
-        self.harm = self._phase.harm
+        def __init__(self, mbs, bearing, K, C, spin_node):
+            super().__init__(mbs, bearing, [], spin_node)
+            self.obj, self.K, self.C = bearing.obj, K, C
 
-    def phase0(self, mbs):
-        return self._phase.phase0(mbs)
+        def apply(self, mbs, phase):
+            r = self.factor(phase)
+            mbs.SetObjectParameter(self.obj, "stiffness", (r * self.K).tolist())
+            mbs.SetObjectParameter(self.obj, "damping", (r * self.C).tolist())
 
-    def refresh(self, mbs, configuration):
-        p = self._phase
-        if p.reader is None:
-            self.apply(mbs, 2.0 * math.pi * p.f_bp * mbs.systemData.GetTime(configuration))
-        else:
-            self.apply(mbs, p.order * p.reader.angle_rate(mbs, configuration)[0])
-
-    def apply(self, mbs, phase):
-        r = 1.0
-        for n, (a, ps) in self.harm:
-            r += a * math.cos(n * phase + ps)
-        mbs.SetObjectParameter(self.obj, "stiffness", (r * self.K).tolist())
-        mbs.SetObjectParameter(self.obj, "damping", (r * self.C).tolist())
-
-    def __call__(self, mbs, t, h):
-        p = self._phase
-        if p.reader is None:
-            phase = 2.0 * math.pi * p.f_bp * t
-        else:
-            th, w = p.reader.angle_rate(mbs)
-            dth = h * w
-            if abs(p.order * dth) > 0.5 * math.pi:  # not a resolved time step (static solve)
-                dth = 0.0
-            phase = p.order * (th + dth)
-        self.apply(mbs, phase)
+    return _BushingStepUpdate

@@ -334,10 +334,15 @@ class _BearingStepUpdate:
         else:
             self.apply(mbs, self.order * self.reader.angle_rate(mbs, configuration)[0])
 
-    def apply(self, mbs, phase):
+    def factor(self, phase) -> float:
+        """r(phi) of the law's ripple harmonics."""
         r = 1.0
         for n, (a, p) in self.harm:
             r += a * math.cos(n * phase + p)
+        return r
+
+    def apply(self, mbs, phase):
+        r = self.factor(phase)
         for o, k, c in self.items:
             mbs.SetObjectParameter(o, "stiffness", [r * k[0], r * k[1], r * k[2]])
             mbs.SetObjectParameter(o, "damping", [r * c[0], r * c[1], r * c[2]])

@@ -141,3 +141,30 @@ def test_bad_matrices_are_refused():
         _law(K, C, tilt_stiffness=1e5)
     with pytest.raises(ValueError, match="5x5"):
         eq8_global(np.eye(4))
+
+
+def test_ripple_scales_both_matrices():
+    """Ball-pass ripple r = 1 + sum a_n cos(n phi + psi_n) with a time-based phase
+    2 pi f_bp t: after every step the bushing's stiffness and damping matrices are
+    r(phi(t)) K and r(phi(t)) C (closed form, bearing_connector.ripple_factor)."""
+    from exudyn_model.bearing_connector import ripple_factor
+
+    K, C = _matrices()
+    law = _law(K, C, ripple_amplitudes=(0.05, 0.01), ripple_phases=(0.3, 0.0), ball_pass_frequency=213.0)
+    node = NodeRigidBodyEP(referenceCoordinates=[0.1, 0.2, 0.3, 1, 0, 0, 0])
+    SC, mbs, n, br = _body_on_bushing(law, node)
+    rec = []
+    mbs.SetPostStepUserFunction(lambda mbs, t: rec.append(
+        (t, np.array(mbs.GetObjectParameter(br.obj, "stiffness")), np.array(mbs.GetObjectParameter(br.obj, "damping"))))
+        or True)
+    mbs.Assemble()
+    s = exu.SimulationSettings()
+    s.timeIntegration.endTime = 0.005
+    s.timeIntegration.numberOfSteps = 100
+    s.timeIntegration.verboseMode = 0
+    mbs.SolveDynamic(s)
+    assert len(rec) >= 100  # every step (and the initial state)
+    for t, Kt, Ct in rec:
+        r = float(ripple_factor(law, 2 * math.pi * 213.0 * t))
+        np.testing.assert_allclose(Kt, r * K, rtol=1e-12, atol=0)
+        np.testing.assert_allclose(Ct, r * C, rtol=1e-12, atol=0)
