@@ -345,7 +345,10 @@ def simulate_engine(system: EngineSystem, settings=None, progress: bool = True, 
     t0 = time.perf_counter()
     ok, message = True, ""
     try:
-        ok = bool(mbs.SolveDynamic(ss, autoAssemble=False))
+        from exudyn_model.simulate import quiet_allocation_check
+
+        with quiet_allocation_check():
+            ok = bool(mbs.SolveDynamic(ss, autoAssemble=False))
         message = "" if ok else "the solver did not converge"
     except KeyboardInterrupt:
         ok, message = False, "interrupted by the user"

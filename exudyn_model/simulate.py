@@ -13,6 +13,7 @@ to the last converged step; ``run`` returns the results with
 """
 from __future__ import annotations
 
+from contextlib import contextmanager
 from dataclasses import dataclass
 import sys
 import time
@@ -107,6 +108,27 @@ def exudyn_settings(settings: SolverSettings):
     return ss
 
 
+@contextmanager
+def quiet_allocation_check():
+    """Silence Exudyn's end-of-run warning "detected large amount of memory
+    allocations ... solver may be slow" during a solve. Its cause here is
+    known and cheap: the once-per-step parameter updates of the mesh,
+    bearing and engine laws (``connectors.step_updater``) allocate ~20 small
+    arrays per step (411,601 in 20,000 steps of the default case), about
+    2 us against ~2 ms per FFRF step. The threshold is restored afterwards."""
+    import exudyn.solver as es
+
+    old = getattr(es, "solverCheckMemoryAllocationsThreshold", None)
+    if old is None:  # other Exudyn versions: leave it alone
+        yield
+        return
+    es.solverCheckMemoryAllocationsThreshold = float("inf")
+    try:
+        yield
+    finally:
+        es.solverCheckMemoryAllocationsThreshold = old
+
+
 class _Progress:
     def __init__(self, t_end, stream=sys.stdout, every=2.0):
         self.t_end, self.stream, self.every = t_end, stream, every
@@ -176,7 +198,8 @@ def run(model, settings: SolverSettings = SolverSettings(), progress: bool = Tru
     t0 = time.perf_counter()
     message, ok = "", True
     try:
-        ok = bool(mbs.SolveDynamic(ss, autoAssemble=False))
+        with quiet_allocation_check():
+            ok = bool(mbs.SolveDynamic(ss, autoAssemble=False))
         if not ok:
             message = "the solver did not converge"
     except KeyboardInterrupt:
