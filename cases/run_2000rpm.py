@@ -1,6 +1,6 @@
 """The steady 2000 r/min case of the paper (section 5.2), figures and summary.
 
-    python cases/run_2000rpm.py [--config FILE.toml] [--out DIR] [--shafts ffrf|rigid] [--t-end S] [--step S] [--rel-tol X]
+    python cases/run_2000rpm.py [--config FILE.toml] [--out DIR] [--shafts ffrf|rigid] [--t-end S] [--step S] [--rel-tol X] [--bearing-tilt]
                                 [--engine analytic|multibody] [--coupling two-stage|coupled]
                                 [--crankshaft rigid|ffrf]
 
@@ -82,6 +82,8 @@ def main(argv=None) -> int:
     ap.add_argument("--variants", default=",".join(VARIANTS),
                     help="comma-separated runs among " + ", ".join(VARIANTS) + " (default: all)")
     ap.add_argument("--contact-loss", action="store_true", help="teeth may separate (F = 0)")
+    ap.add_argument("--bearing-tilt", action="store_true",
+                    help="full Eq. 8 bearing matrices with tilting and cross terms (docs/connectors.md)")
     ap.add_argument("--engine", choices=("analytic", "multibody"), default="analytic",
                     help="engine model (default: %(default)s)")
     ap.add_argument("--coupling", choices=("two-stage", "coupled"), default="two-stage",
@@ -106,7 +108,7 @@ def main(argv=None) -> int:
         train = load_train(a.config)
         settings = SolverSettings(t_end=a.t_end, step=a.step, relative_tolerance=a.rel_tol)
         base_opts = ModelOptions(shafts=a.shafts, contact_loss=a.contact_loss, engine_model=a.engine,
-                                 coupling=a.coupling, crankshaft=a.crankshaft)
+                                 coupling=a.coupling, crankshaft=a.crankshaft, bearing_tilt=a.bearing_tilt)
     except (ConfigError, ValueError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2

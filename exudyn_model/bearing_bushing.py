@@ -63,6 +63,34 @@ def check_matrix(name: str, m6, positive: bool) -> np.ndarray:
     return 0.5 * (m + m.T)
 
 
+def train_bushing_matrices(dynamics, radial_load, locating: bool, axial_stiffness: float = 0.0,
+                           axial_damping: float = 0.0, n_samples: int = 64) -> tuple[np.ndarray, np.ndarray]:
+    """Global 6x6 stiffness and damping of a train bearing from the Eq. 8
+    generalization ``excitation.ball_bearing.tangent_matrices`` (exact load
+    distribution at ``radial_load`` [N], bearing y, z), averaged over one ball
+    pitch (``n_samples`` cage positions, the mean of the ball-pass ripple):
+    the radial diagonal then equals the Cartesian bushing's k_xx, k_yy. Axial
+    row and column: zero for a non-locating bearing (the outer ring floats);
+    for a locating one the axial diagonal is set to ``axial_stiffness`` [N/m]
+    / ``axial_damping`` [N s/m] (the train's Eq. 8 value with all balls
+    loaded; it must not be below the tangent's own axial term, which would
+    make the matrix indefinite: ValueError)."""
+    b = dynamics.bearing
+    phi = 2.0 * np.pi / b.n_balls * np.arange(n_samples) / n_samples
+    F = np.broadcast_to(np.asarray(radial_load, float), (n_samples, 2))
+    _, _, Kt, Ct = dynamics.state(F, None, phi)
+    K, C = eq8_global(Kt.mean(axis=0)), eq8_global(Ct.mean(axis=0))
+    if locating:
+        if axial_stiffness < K[2, 2] or axial_damping < C[2, 2]:
+            raise ValueError(f"train_bushing_matrices: axial stiffness {axial_stiffness!r} N/m / damping "
+                             f"{axial_damping!r} N s/m below the load-zone terms {K[2, 2]:.6g} / {C[2, 2]:.6g}")
+        K[2, 2], C[2, 2] = axial_stiffness, axial_damping
+    else:
+        K[2, :] = K[:, 2] = 0.0
+        C[2, :] = C[:, 2] = 0.0
+    return 0.5 * (K + K.T), 0.5 * (C + C.T)
+
+
 def add_bushing(mbs, seat_marker, law, p0, spin_node=None):
     """RigidBodySpringDamper bushing for ``law.stiffness_matrix`` /
     ``law.damping_matrix`` between a ground point p0 [m] and the rigid

@@ -55,6 +55,11 @@ class ModelOptions:
     only): "two-stage" (the engine run's flange torque as series) or "coupled" (the
     engine in this system behind a flexible coupling); crankshaft: "rigid" | "ffrf"
     of the multibody engine (exudyn_model.engine_coupling, docs/engine_mbs.md).
+    bearing_tilt: the full Eq. 8 bearing matrices (tilting and cross terms,
+    exudyn_model.bearing_bushing) instead of radial/axial stiffness only; off by
+    default because the single-row angular-contact Eq. 8 has no tilt stiffness
+    of its own but moves the support to the pressure centre, whose side
+    depends on the mounting the train file does not give (docs/connectors.md).
     """
 
     shafts: str = "ffrf"
@@ -75,6 +80,7 @@ class ModelOptions:
     engine_model: str = "analytic"
     coupling: str = "two-stage"
     crankshaft: str = "rigid"
+    bearing_tilt: bool = False
 
     def __post_init__(self) -> None:
         from exudyn_model.engine_coupling import check_options
@@ -95,6 +101,8 @@ class ModelOptions:
 
         if self.ffrf_frame not in FFRF_FRAMES:
             raise ValueError(f"ffrf_frame must be one of {FFRF_FRAMES}, got {self.ffrf_frame!r}")
+        if not isinstance(self.bearing_tilt, bool):
+            raise ValueError(f"bearing_tilt must be True or False, got {self.bearing_tilt!r}")
         if not self.shaft_damping >= 0:
             raise ValueError(f"shaft_damping must be >= 0 s, got {self.shaft_damping!r}")
 
@@ -179,7 +187,8 @@ def build_train(train: TrainParams, options: ModelOptions = ModelOptions(), prog
 
     # shafts
     for sp in train.shafts:
-        red = reduce_train_shaft(train, sp.name, with_ffrf=options.shafts == "ffrf", progress=say)
+        tilt = {"boundary": "loaded-tilt"} if options.bearing_tilt and train.fe.boundary == "loaded" else {}
+        red = reduce_train_shaft(train, sp.name, with_ffrf=options.shafts == "ffrf", progress=say, **tilt)
         origin = (sp.center_xy[0], sp.center_xy[1], sp.z_offset)
         model.shafts[sp.name] = add_shaft(mbs, red, origin, kind=options.shafts, omega=op.shaft_speeds[sp.name],
                                           stiffness_scale=options.stiffness_scale,
@@ -239,7 +248,8 @@ def build_train(train: TrainParams, options: ModelOptions = ModelOptions(), prog
                 law = BearingLaw(kxx=RIGID_SUPPORT_FACTOR * law.kxx, kyy=RIGID_SUPPORT_FACTOR * law.kyy,
                                  cxx=law.cxx, cyy=law.cyy, locating=law.locating,
                                  kzz=RIGID_SUPPORT_FACTOR * law.kzz, czz=law.czz)
-        brg = add_bearing(mbs, body.seat_position_markers[bm.seat], law, spin_node=body.frame_node)
+        seat = body.seat_markers[bm.seat] if law.has_matrix else body.seat_position_markers[bm.seat]
+        brg = add_bearing(mbs, seat, law, spin_node=body.frame_node)
         add_bearing_sensor(mbs, brg)
         model.bearings[bm.name] = brg
     # engine torque + governor on the coupling seat of the input shaft, road load on the output shaft
@@ -287,9 +297,15 @@ def _bearing_law(train, name, op, options, BearingDynamics, BearingLaw, bpo):
         amps = tuple(float(v) for v in np.abs(rel))
         phases = tuple(float(v) for v in np.angle(rel))
     order = bpo(b.n_balls, b.ball_diameter, b.pitch_diameter, b.contact_angle) if any(amps) else 0.0
-    return BearingLaw(kxx=kx, kyy=ky, cxx=cx, cyy=cy, locating=locating, kzz=kz, czz=cz,
-                      ripple_amplitudes=amps if any(amps) else (), ripple_phases=phases if any(amps) else (),
-                      ball_pass_order=order)
+    ripple = dict(ripple_amplitudes=amps if any(amps) else (), ripple_phases=phases if any(amps) else (),
+                  ball_pass_order=order)
+    if options.bearing_tilt:  # the full Eq. 8 matrices (tilt and cross terms), docs/connectors.md
+        from exudyn_model.bearing_bushing import train_bushing_matrices
+
+        K, C = train_bushing_matrices(dyn, F, locating, kz, cz)
+        return BearingLaw(kxx=K[0, 0], kyy=K[1, 1], cxx=C[0, 0], cyy=C[1, 1], locating=locating, kzz=K[2, 2],
+                          czz=C[2, 2], stiffness_matrix=K, damping_matrix=C, **ripple)
+    return BearingLaw(kxx=kx, kyy=ky, cxx=cx, cyy=cy, locating=locating, kzz=kz, czz=cz, **ripple)
 
 
 class _EngineAndGovernor:

@@ -26,7 +26,7 @@ from fem.reduction import CraigBamptonModel, craig_bampton
 PIPELINE_VERSION = 3  # 2: FFRF extra products in mean-axis and interface frames; 3: boundary setting
 ELEMENT_TYPES = ("hex20", "hex8")
 INTERFACES = ("ring", "surface")
-BOUNDARIES = ("loaded", "full")
+BOUNDARIES = ("loaded", "loaded-tilt", "full")
 # boundary = "loaded": the Craig-Bampton boundary masters of each seat kind (indices into
 # u_x, u_y, u_z, theta_x, theta_y, theta_z): what the part on the seat loads. Bearings:
 # radial and axial forces (locating or not; no tilting stiffness in the train model);
@@ -35,6 +35,8 @@ BOUNDARIES = ("loaded", "full")
 # couplings: all six (a coupling may transmit any load); road-load seats: the load torque.
 LOADED_COMPONENTS = {"bearing": (0, 1, 2), "gear": (0, 1, 2, 3, 4, 5), "coupling": (0, 1, 2, 3, 4, 5),
                      "load": (5,)}
+# boundary = "loaded-tilt": as "loaded", and the bearings carry moments too (tilting terms of Eq. 8)
+TILT_BEARING_COMPONENTS = (0, 1, 2, 3, 4)
 
 
 @dataclass(frozen=True)
@@ -45,7 +47,10 @@ class ReductionSettings:
     around the circumference, a multiple of 4 and >= 8; element_length [m] > 0:
     maximum axial element length; n_eigenmodes >= 1: fixed-interface modes;
     interface "ring" (RBE2 over the node ring at each seat centre) or
-    "surface" (RBE2 over the whole seat surface).
+    "surface" (RBE2 over the whole seat surface); boundary "loaded" (default:
+    static modes only for the masters a seat's part loads, ``LOADED_COMPONENTS``),
+    "loaded-tilt" (the same plus the bearing tilts, for bearings with tilting
+    stiffness) or "full" (all six masters of every seat, the classic basis).
     """
 
     element_type: str = "hex20"
@@ -96,7 +101,8 @@ def boundary_components(geometry: ShaftGeometry, boundary: str) -> list[tuple[in
     if boundary not in BOUNDARIES:
         raise ValueError(f"boundary must be one of {BOUNDARIES}, got {boundary!r}")
     full = tuple(range(6))
-    return [full if boundary == "full" else LOADED_COMPONENTS[s.kind] for s in geometry.seats[1:]]
+    comps = dict(LOADED_COMPONENTS, bearing=TILT_BEARING_COMPONENTS) if boundary == "loaded-tilt" else LOADED_COMPONENTS
+    return [full if boundary == "full" else comps[s.kind] for s in geometry.seats[1:]]
 
 
 def build_mesh(geometry: ShaftGeometry, settings: ReductionSettings) -> SolidMesh:

@@ -168,3 +168,63 @@ def test_ripple_scales_both_matrices():
         r = float(ripple_factor(law, 2 * math.pi * 213.0 * t))
         np.testing.assert_allclose(Kt, r * K, rtol=1e-12, atol=0)
         np.testing.assert_allclose(Ct, r * C, rtol=1e-12, atol=0)
+
+
+# ------------------------------------------------- the option in the train (rigid shafts: fast)
+@pytest.fixture(scope="module")
+def tilt_run():
+    from exudyn_model.params import load_train
+    from exudyn_model.simulate import SolverSettings, run
+    from exudyn_model.train import ModelOptions, build_train
+
+    model = build_train(load_train(), ModelOptions(shafts="rigid", bearing_tilt=True))
+    return model, run(model, SolverSettings(t_end=0.1), progress=False)
+
+
+def test_train_bushing_matrices_extend_the_cartesian_law():
+    """Reference: the bearing model's tangent matrices (excitation.ball_bearing, Eq. 8
+    generalized). The 6x6 law has the Cartesian bushing's radial diagonal (the ball-pass
+    mean of k_yy, k_zz, 1e-12), the spin row zero, no axial terms for a non-locating
+    bearing, and the rank of Eq. 8 for one row of balls: 2 without / 3 with the axial row."""
+    from exudyn_model.bearing_bushing import train_bushing_matrices
+    from exudyn_model.excitation.bearing_dynamics import BearingDynamics
+    from exudyn_model.params import load_train
+    import exudyn_model.train_physics as tp
+
+    train = load_train()
+    dyn = BearingDynamics(tp.bearing_params(train, "B5"), 300.0)
+    F = np.array([2000.0, -9000.0])
+    rip = dyn.ripple(F, n_harmonics=2)
+    K, C = train_bushing_matrices(dyn, F, locating=False)
+    assert K[0, 0] == pytest.approx(rip.mean["kyy"], rel=1e-12) and K[1, 1] == pytest.approx(rip.mean["kzz"], rel=1e-12)
+    assert C[0, 0] == pytest.approx(rip.mean["cyy"], rel=1e-12)
+    assert np.all(K[2] == 0) and np.all(K[5] == 0) and np.all(C[:, 2] == 0)
+    assert np.linalg.matrix_rank(K, tol=1e-9 * np.abs(K).max()) == 2
+    Kq, Cq = dyn.eq8_matrices(F, ball_load="mean")
+    K, C = train_bushing_matrices(dyn, F, locating=True, axial_stiffness=float(Kq[0, 0]), axial_damping=float(Cq[0, 0]))
+    assert K[2, 2] == float(Kq[0, 0]) and np.linalg.eigvalsh(K).min() > -1e-9 * np.abs(K).max()
+    with pytest.raises(ValueError, match="below the load-zone"):
+        train_bushing_matrices(dyn, F, locating=True, axial_stiffness=1.0, axial_damping=0.0)
+
+
+def test_train_with_bearing_tilt_balances_forces(tilt_run):
+    """Newton's law per shaft with moment-carrying bearings: the sum of the mean bearing
+    forces equals the sum of the mean mesh forces on the shaft's gears (1 %), as without
+    tilt (tests/test_system_model.py); every bearing is the full-matrix bushing."""
+    model, r = tilt_run
+    assert r.completed
+    assert all(b.kind == "bushing" for b in model.bearings.values())
+    m = r.window()
+    meta = r.meta
+    for shaft in ("input", "intermediate", "output"):
+        Fb = sum(np.array([r[f"bearing:{b}:Fx"][m].mean(), r[f"bearing:{b}:Fy"][m].mean()])
+                 for b, info in meta["bearings"].items() if info["shaft"] == shaft)
+        Fg = np.zeros(2)
+        for pair, pg in meta["pairs"].items():
+            n = np.array(meta["line_of_action"][pair][:2])
+            F = r[f"mesh:{pair}:force"][m].mean()
+            if meta["gear_shaft"][pg["gear"]] == shaft:
+                Fg += F * n
+            if meta["gear_shaft"][pg["pinion"]] == shaft:
+                Fg -= F * n
+        assert np.linalg.norm(Fb - Fg) < 0.01 * np.linalg.norm(Fg), shaft

@@ -70,3 +70,23 @@ def test_vtu_round_trip(tmp_cache, tmp_path):
     assert back.point_data["set_G"].sum() == len(r.mesh.node_set("G"))
     with pytest.raises(ValueError, match="shapes"):
         write_vtu(tmp_path / "bad.vtu", r.mesh, shapes[:10])
+
+
+def test_boundary_components_by_seat_kind():
+    """The boundary masters per seat kind (docs/interfaces.md): "loaded" bearings u_x, u_y,
+    u_z, gears and couplings all six, load seats theta_z; "loaded-tilt" adds the bearing
+    tilts; "full" all six everywhere; the first seat (FFRF reference) gets none."""
+    from exudyn_model.params import load_train
+    from fem.pipeline import boundary_components
+
+    g = load_train().shaft("output").geometry   # B7 (reference), LL, B8, G21, B9, LR
+    kinds = [s.kind for s in g.seats[1:]]
+    want = {"bearing": (0, 1, 2), "gear": tuple(range(6)), "coupling": tuple(range(6)), "load": (5,)}
+    assert boundary_components(g, "loaded") == [want[k] for k in kinds]
+    tilt = boundary_components(g, "loaded-tilt")
+    assert [c for c, k in zip(tilt, kinds) if k == "bearing"] == [(0, 1, 2, 3, 4)] * kinds.count("bearing")
+    assert boundary_components(g, "full") == [tuple(range(6))] * len(kinds)
+    with pytest.raises(ValueError, match="boundary must be one of"):
+        boundary_components(g, "partial")
+    with pytest.raises(ValueError, match="boundary must be one of"):
+        ReductionSettings(boundary="some")
