@@ -79,11 +79,12 @@ def test_tilt_stiffness_survives_the_spin():
     """Spinning at 2000 r/min (Euler-parameter node, as the FFRF frames): after the start
     transient has decayed, displacement and axis tilt equal the static Hooke solution.
     Tolerance 1 %: the damping acts on the angular velocity, whose x, y part includes
-    omega * tilt (module docstring), a steady error of about c_t omega / k_t = 4e-6 * 209
-    = 0.08 %; with the intrinsic (rotation-vector) formulation the large spin angle would
-    mix into the tilt terms and the error would be of order one."""
+    omega * tilt (module docstring), a steady tilt error of about c_t omega / k_t; with
+    C = 3e-5 s K (heavy, so that the start transient dies within the run) that is
+    3e-5 * 209 = 0.6 % (measured 0.70 %; the displacement 6e-5). With the intrinsic
+    (rotation-vector) formulation the large spin angle mixes into the tilt terms: 107 %."""
     K, C = _matrices()
-    C = 3e-5 * K   # more damping: the transient dies within the run; c_t omega / k_t = 0.6 %
+    C = 3e-5 * K
     node = NodeRigidBodyEP(referenceCoordinates=[0.1, 0.2, 0.3, 1, 0, 0, 0],
                            initialVelocities=[0, 0, 0] + list(0.5 * np.array([0, 0, 0, W_2000])))
     SC, mbs, n, br = _body_on_bushing(_law(K, C), node)
