@@ -187,7 +187,9 @@ def build_train(train: TrainParams, options: ModelOptions = ModelOptions(), prog
 
     # shafts
     for sp in train.shafts:
-        tilt = {"boundary": "loaded-tilt"} if options.bearing_tilt and train.fe.boundary == "loaded" else {}
+        # bearing tilts as boundary masters only matter for flexible shafts (rigid ones take mass and inertia)
+        tilt = {"boundary": "loaded-tilt"} if (options.bearing_tilt and options.shafts == "ffrf"
+                                               and train.fe.boundary == "loaded") else {}
         red = reduce_train_shaft(train, sp.name, with_ffrf=options.shafts == "ffrf", progress=say, **tilt)
         origin = (sp.center_xy[0], sp.center_xy[1], sp.z_offset)
         model.shafts[sp.name] = add_shaft(mbs, red, origin, kind=options.shafts, omega=op.shaft_speeds[sp.name],
