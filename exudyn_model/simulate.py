@@ -148,12 +148,27 @@ class _Progress:
                   f"ETA {eta:6.1f} s", file=self.stream, flush=True)
 
 
+PRELOAD_PASSES = 6  # fixed-point passes of the static preload (two or three suffice; see static_preload)
+
+
 def static_preload(model, settings: SolverSettings) -> None:
     """Start the run from the statically loaded train: solve the static
     equilibrium under the mean engine torque and road load (input spin
     locked), copy it into the initial configuration (velocities stay at the
     steady speeds), then release the lock. This removes the start-up
-    transient of suddenly applied torques."""
+    transient of suddenly applied torques.
+
+    The per-step connector laws (mesh stiffness and error, bearing ripple)
+    are evaluated once per solve, at the configuration the solve starts
+    from; the static solution turns the free shafts by up to ~2 mrad, which
+    moves the mesh phase (z theta) by up to 0.07 rad and, near a change of the
+    number of teeth in contact, the stiffness by 30 %. So the solve is
+    repeated from its own solution with the laws refreshed there until the
+    coordinates stop changing (relative 1e-10; at most ``PRELOAD_PASSES``):
+    the start state is then the equilibrium of the laws it starts with, as it
+    is for the per-iteration Python mesh law (measured: pair-2 force at t = 0
+    10558 N after one pass, 14322 N = the torque balance F1 z26 / z37, after
+    two)."""
     import exudyn as exu
     from exudyn_model.connectors import step_updater
 
@@ -165,17 +180,25 @@ def static_preload(model, settings: SolverSettings) -> None:
     ss.staticSolver.newton.absoluteTolerance = 1e-6
     ss.staticSolver.numberOfLoadSteps = 1
     ss.staticSolver.verboseMode = 0
+    C = exu.ConfigurationType
+    previous = None
     try:
-        ok = mbs.SolveStatic(ss)
-    except Exception as e:
-        raise RuntimeError(f"static preload failed: {e}") from None
+        for _ in range(PRELOAD_PASSES):
+            try:
+                ok = mbs.SolveStatic(ss)
+            except Exception as e:
+                raise RuntimeError(f"static preload failed: {e}") from None
+            if not ok:
+                raise RuntimeError("static preload did not converge (check loads and supports)")
+            q = np.asarray(mbs.systemData.GetODE2Coordinates(C.Current), float)
+            mbs.systemData.SetODE2Coordinates(q, C.Initial)
+            mbs.systemData.SetAECoordinates(mbs.systemData.GetAECoordinates(C.Current), C.Initial)
+            step_updater(mbs).refresh(mbs)
+            if previous is not None and np.max(np.abs(q - previous)) <= 1e-10 * (1.0 + np.max(np.abs(q))):
+                break
+            previous = q
     finally:
         eng.static = False
-    if not ok:
-        raise RuntimeError("static preload did not converge (check loads and supports)")
-    C = exu.ConfigurationType
-    mbs.systemData.SetODE2Coordinates(mbs.systemData.GetODE2Coordinates(C.Current), C.Initial)
-    mbs.systemData.SetAECoordinates(mbs.systemData.GetAECoordinates(C.Current), C.Initial)
     mbs.SetObjectParameter(model.records["spin_lock"], "activeConnector", False)
     step_updater(mbs).refresh(mbs)
 

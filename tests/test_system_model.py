@@ -143,3 +143,20 @@ def test_diverging_solve_keeps_results_and_says_where(train):
     assert 1.9e-3 <= r.stopped_at <= 2.2e-3
     assert r.t[-1] <= r.stopped_at + 1e-9 and r.t[-1] > 1.5e-3
     assert np.all(np.isfinite(r["mesh:pair1:force"][r.t < 1.9e-3]))
+
+
+def test_static_preload_is_the_equilibrium_of_the_start_laws(train):
+    """Reference: statics of the intermediate shaft (no other torque on it): the mesh
+    forces after the preload satisfy F1 rb(G26) = F2 rb(G37) (1e-6), with the per-step
+    mesh laws (TVMS and mesh error on) evaluated at the preloaded state - the state the
+    dynamic run starts from. (With a single static solve the laws were evaluated at the
+    pre-static angles and pair 2 started 26 % off this balance.)"""
+    from exudyn_model.simulate import static_preload
+
+    model = build_train(train, ModelOptions(shafts="rigid"))
+    mbs = model.mbs
+    mbs.Assemble()
+    static_preload(model, SolverSettings(t_end=0.01))
+    F = {name: float(mbs.GetSensorValues(m.sensors["force"])) for name, m in model.meshes.items()}
+    g1, g2 = model.meshes["pair1"].geometry, model.meshes["pair2"].geometry
+    assert F["pair1"] * g1.base_radius_gear == pytest.approx(F["pair2"] * g2.base_radius_pinion, rel=1e-6)
