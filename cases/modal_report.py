@@ -15,6 +15,7 @@ report.md, <body>.json, <body>_*.png, <body>.vtu. See docs/modal_report.md.
 from __future__ import annotations
 
 import argparse
+from dataclasses import replace
 import math
 import sys
 import time
@@ -26,6 +27,9 @@ NOMINAL_LOAD = 10e3        # N, ball bearings with --bearing-load nominal (docs/
 MAIN_BEARING_LOAD = 30e3   # N, crankshaft main bearings (~ lowest cycle-mean main load, docs/engine.md)
 ENGINE_ORDERS = (4.0, 8.0)
 CRANK_ORDERS = (0.5, 1.0, 2.0, 4.0, 8.0)
+# the crankshaft's excitations are engine orders, up to order 24 in the train's torque series
+# (ModelOptions.n_engine_orders = 48 half orders); compared up to 1.5 x that at the engine speed
+CRANK_HIGHEST_ORDER = 24.0
 
 
 def ball_bearing_supports(train, shaft: str, loads, speeds):
@@ -67,29 +71,34 @@ def shaft_orders(train, shaft: str, ratios) -> list[tuple[str, float]]:
 
 
 def crankshaft_case(train, main_load: float, say, element_size: float | None = None):
-    """(geometry, mesh, interfaces, supports, exact mass properties) of the
-    train's crankshaft; interfaces in the order of exudyn_model.crankshaft_reduction:
-    flange (reference), main1..5, pin1..4; main bearings as isotropic
-    slide-bearing springs. The report's Craig-Bampton body is the classic one
-    (6 masters per interface), not that module's "radial" boundary variant."""
+    """(geometry, mesh, interfaces, supports, exact mass properties, reduced model) of
+    the train's crankshaft; interfaces in the order of exudyn_model.crankshaft_reduction:
+    flange (reference), main1..5, pin1..4; main bearings as isotropic slide-bearing
+    springs. The reduced model is the one the multibody engine uses
+    (exudyn_model.crankshaft_reduction.reduce_crankshaft, cached: "radial" boundary
+    masters and its own eigenmode count)."""
     from fem.crankshaft import CrankshaftGeometry, mass_properties
-    from fem.crankshaft_mesh import mesh_crankshaft
     from fem.modal_supports import SeatSupport
     from exudyn_model.excitation.slide_bearing import (SlideBearingParams, dynamic_coefficients,
                                                        isotropic_coefficients)
 
+    from exudyn_model.crankshaft_reduction import CrankshaftReductionSettings, reduce_crankshaft
+
     geom = CrankshaftGeometry(**dict(train.crankshaft))
     t0 = time.perf_counter()
-    mesh = mesh_crankshaft(geom) if element_size is None else mesh_crankshaft(geom, element_size=element_size)
-    say(f"crankshaft: gmsh mesh {mesh.n_nodes} nodes, {mesh.n_elements} {mesh.element_type} "
-        f"({time.perf_counter() - t0:.1f} s)")
+    st = CrankshaftReductionSettings()
+    red = reduce_crankshaft(geom, st if element_size is None else replace(st, element_size=element_size),
+                            progress=say)
+    mesh = red.mesh
+    say(f"crankshaft: {mesh.n_nodes} nodes, {mesh.n_elements} {mesh.element_type}, {red.model.n_modes} modes "
+        f"({'from the cache' if red.from_cache else 'computed'}, {time.perf_counter() - t0:.1f} s)")
     names = ["flange"] + [f"main{i}" for i in range(1, 6)] + [f"pin{i}" for i in range(1, 5)]
     interfaces = [(n, mesh.node_set(n)) for n in names]
     sb = SlideBearingParams(diameter=geom.main_journal_diameter, length=geom.main_journal_length)
     k, _ = isotropic_coefficients(dynamic_coefficients(sb, main_load, float(train.engine["speed"])))
     supports = [SeatSupport(f"main{i}", (float(k), float(k))) for i in range(1, 6)]
     mp = mass_properties(geom)
-    return geom, mesh, interfaces, supports, {"mass": float(mp.mass), "inertia_axis": mp.polar_inertia}
+    return geom, mesh, interfaces, supports, {"mass": float(mp.mass), "inertia_axis": mp.polar_inertia}, red.model
 
 
 def write_body(rep, out: Path) -> dict[str, str]:
@@ -182,10 +191,11 @@ def main(argv=None) -> int:
     if a.crankshaft:
         t0 = time.perf_counter()
         try:
-            geom, mesh, ifs, sup, exact = crankshaft_case(train, MAIN_BEARING_LOAD, say, a.crank_element_size)
-            rep = run_modal_report("crankshaft", mesh, geom.material, ifs, sup, n_eigenmodes=train.fe.n_eigenmodes,
-                                   settings=settings, speed_ratio=1.0, exact=exact, progress=say,
-                                   orders=[(f"engine order {o:g}", o) for o in CRANK_ORDERS])
+            geom, mesh, ifs, sup, exact, cb = crankshaft_case(train, MAIN_BEARING_LOAD, say, a.crank_element_size)
+            f_crank = 1.5 * CRANK_HIGHEST_ORDER * float(train.engine["speed"]) / (2 * math.pi)
+            rep = run_modal_report("crankshaft", mesh, geom.material, ifs, sup, model=cb,
+                                   settings=replace(settings, f_max=f_crank), speed_ratio=1.0, exact=exact,
+                                   progress=say, orders=[(f"engine order {o:g}", o) for o in CRANK_ORDERS])
             md.append(rep.markdown(write_body(rep, out)))
             summary.append(rep)
         except Exception as e:  # noqa: BLE001 - the crankshaft is reported as open, the shafts stay valid
@@ -197,7 +207,7 @@ def main(argv=None) -> int:
     (out / "report.md").write_text("\n".join(md), encoding="utf-8")
     for rep in summary:
         c = rep.comparisons["cb_vs_rbe2"]
-        say(f"{rep.name}: CB vs RBE2 full FE up to {a.f_max:g} Hz: max |error| {100 * abs(c.error).max():.3f} %, "
+        say(f"{rep.name}: CB vs RBE2 full FE up to {rep.settings.f_max:g} Hz: max |error| {100 * abs(c.error).max():.3f} %, "
             f"min MAC {c.mac_diagonal.min():.4f} ({c.error.size} modes)")
     say(f"wrote {out / 'report.md'}")
     return 0

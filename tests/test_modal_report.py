@@ -282,3 +282,21 @@ def test_default_train_reduction_meets_the_verification(name):
     gear = next(s.name for s in rs.geometry.seats if s.kind == "gear")
     s = static_check(K, rs.mesh.nodes, ifs, rs.model, gear, 1e4)
     assert abs(s["deflection_cb"] / s["deflection_fe"] - 1) < 0.005
+
+
+@pytest.mark.slow
+def test_cli_crankshaft_reports_the_engine_model(tmp_path, monkeypatch):
+    """--crankshaft on a coarse crankshaft (50 mm elements): the report analyses the
+    reduced model the multibody engine uses (exudyn_model.crankshaft_reduction: radial
+    boundary, 8 eigenmodes = 18 static + 8 modes) up to 1.5 x engine order 24, and its
+    mass equals the analytic primitives (1 %)."""
+    monkeypatch.setenv("POWERTRAIN_CACHE", str(tmp_path / "cache"))
+    out = tmp_path / "modal"
+    rc = _cli().main(["--config", str(_coarse_config(tmp_path)), "--out", str(out), "--shafts", "input",
+                      "--bearing-load", "10000", "--crankshaft", "--crank-element-size", "0.05"])
+    assert rc == 0
+    d = json.loads((out / "crankshaft.json").read_text())
+    assert d["n_static_modes"] == 18 and d["n_eigenmodes"] == 8
+    assert d["f_max"] == pytest.approx(1.5 * 24 * 2000 / 60)
+    assert d["mass"] == pytest.approx(d["exact"]["mass"], rel=0.01)
+    assert d["comparisons"]["cb_vs_rbe2"]["pairs"]
