@@ -63,8 +63,14 @@ def check_matrix(name: str, m6, positive: bool) -> np.ndarray:
     return 0.5 * (m + m.T)
 
 
+PRESSURE_CENTRES = ("-z", "+z")
+# mirror of the contact cone (z -> -z): K' = S K S with S = diag(1, 1, -1, -1, -1, 1) in global axes
+_MIRROR = np.diag([1.0, 1.0, -1.0, -1.0, -1.0, 1.0])
+
+
 def train_bushing_matrices(dynamics, radial_load, locating: bool, axial_stiffness: float = 0.0,
-                           axial_damping: float = 0.0, n_samples: int = 64) -> tuple[np.ndarray, np.ndarray]:
+                           axial_damping: float = 0.0, n_samples: int = 64,
+                           pressure_centre: str = "-z") -> tuple[np.ndarray, np.ndarray]:
     """Global 6x6 stiffness and damping of a train bearing from the Eq. 8
     generalization ``excitation.ball_bearing.tangent_matrices`` (exact load
     distribution at ``radial_load`` [N], bearing y, z), averaged over one ball
@@ -74,7 +80,12 @@ def train_bushing_matrices(dynamics, radial_load, locating: bool, axial_stiffnes
     for a locating one the axial diagonal is set to ``axial_stiffness`` [N/m]
     / ``axial_damping`` [N s/m] (the train's Eq. 8 value with all balls
     loaded; it must not be below the tangent's own axial term, which would
-    make the matrix indefinite: ValueError)."""
+    make the matrix indefinite: ValueError). pressure_centre: the side of the
+    bearing plane on the shaft axis where the contact lines meet, at r tan(alpha):
+    "-z" is Eq. 8 as printed (contact normals with +sin(alpha) along +z), "+z" the
+    bearing mounted the other way round (its mirror image, S K S)."""
+    if pressure_centre not in PRESSURE_CENTRES:
+        raise ValueError(f"pressure_centre must be one of {PRESSURE_CENTRES}, got {pressure_centre!r}")
     b = dynamics.bearing
     phi = 2.0 * np.pi / b.n_balls * np.arange(n_samples) / n_samples
     F = np.broadcast_to(np.asarray(radial_load, float), (n_samples, 2))
@@ -88,6 +99,8 @@ def train_bushing_matrices(dynamics, radial_load, locating: bool, axial_stiffnes
     else:
         K[2, :] = K[:, 2] = 0.0
         C[2, :] = C[:, 2] = 0.0
+    if pressure_centre == "+z":
+        K, C = _MIRROR @ K @ _MIRROR, _MIRROR @ C @ _MIRROR
     return 0.5 * (K + K.T), 0.5 * (C + C.T)
 
 

@@ -304,7 +304,7 @@ def _bearing_law(train, name, op, options, BearingDynamics, BearingLaw, bpo):
     if options.bearing_tilt:  # the full Eq. 8 matrices (tilt and cross terms), docs/connectors.md
         from exudyn_model.bearing_bushing import train_bushing_matrices
 
-        K, C = train_bushing_matrices(dyn, F, locating, kz, cz)
+        K, C = train_bushing_matrices(dyn, F, locating, kz, cz, pressure_centre=tp.pressure_centre(train, name))
         return BearingLaw(kxx=K[0, 0], kyy=K[1, 1], cxx=C[0, 0], cyy=C[1, 1], locating=locating, kzz=K[2, 2],
                           czz=C[2, 2], stiffness_matrix=K, damping_matrix=C, **ripple)
     return BearingLaw(kxx=kx, kyy=ky, cxx=cx, cyy=cy, locating=locating, kzz=kz, czz=cz, **ripple)

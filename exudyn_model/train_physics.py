@@ -69,6 +69,7 @@ def bearing_params(train: TrainParams, name: str):
     m = train.bearing(name)
     values = dict(m.values)
     values.pop("locating", None)
+    values.pop("pressure_centre", None)
     mat = values.pop("material", None)
     if mat is not None:
         values.setdefault("youngs_modulus", mat.youngs_modulus)
@@ -87,6 +88,18 @@ def bearing_params(train: TrainParams, name: str):
 
 def is_locating(train: TrainParams, name: str) -> bool:
     return bool(train.bearing(name).values.get("locating", False))
+
+
+def pressure_centre(train: TrainParams, name: str) -> str:
+    """Side of the bearing plane ("-z" default = paper Eq. 8 as printed, or "+z") where
+    the contact lines of the angular-contact bearing meet the axis (bearing key
+    ``pressure_centre``; used with ModelOptions.bearing_tilt)."""
+    from exudyn_model.bearing_bushing import PRESSURE_CENTRES
+
+    v = train.bearing(name).values.get("pressure_centre", "-z")
+    if v not in PRESSURE_CENTRES:
+        raise ConfigError(f"bearings '{name}': pressure_centre must be one of {PRESSURE_CENTRES}, got {v!r}")
+    return v
 
 
 def engine_params(train: TrainParams):
@@ -134,4 +147,5 @@ def check_train(train: TrainParams) -> None:
         gear_pair(train, spec.name)
     for b in train.bearings:
         bearing_params(train, b.name)
+        pressure_centre(train, b.name)
     shaft_speed_ratios(train)

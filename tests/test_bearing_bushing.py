@@ -229,3 +229,42 @@ def test_train_with_bearing_tilt_balances_forces(tilt_run):
             if meta["gear_shaft"][pg["pinion"]] == shaft:
                 Fg -= F * n
         assert np.linalg.norm(Fb - Fg) < 0.01 * np.linalg.norm(Fg), shaft
+
+
+@pytest.mark.parametrize("side, z_sign", [("-z", -1.0), ("+z", 1.0)])
+def test_pressure_centre_side(side, z_sign):
+    """Reference: rigid-body kinematics. The zero-energy motion of the single-row bearing is
+    the tilt about its pressure centre P = (0, 0, z_p) on the axis: u = -theta x P, i.e.
+    (u_x, theta_y) = (-z_p, 1); z_p = -r tan(alpha) for Eq. 8 as printed ("-z") and
+    +r tan(alpha) for the bearing mounted the other way ("+z", the mirror image)."""
+    from exudyn_model.bearing_bushing import train_bushing_matrices
+    from exudyn_model.excitation.bearing_dynamics import BearingDynamics
+    from exudyn_model.params import load_train
+    import exudyn_model.train_physics as tp
+
+    b = tp.bearing_params(load_train(), "B5")
+    dyn = BearingDynamics(b, 300.0)
+    K, _ = train_bushing_matrices(dyn, np.array([2000.0, -9000.0]), locating=False, pressure_centre=side)
+    z_p = z_sign * b.pitch_radius * math.tan(b.contact_angle)
+    null = np.array([-z_p, 0.0, 0.0, 0.0, 1.0, 0.0])    # (u_x, u_y, u_z, theta_x, theta_y, theta_z)
+    assert np.abs(K @ null).max() < 1e-9 * np.abs(K).max()
+    wrong = np.array([z_p, 0.0, 0.0, 0.0, 1.0, 0.0])
+    assert np.abs(K @ wrong).max() > 1e-3 * np.abs(K).max()
+
+
+def test_pressure_centre_key_in_the_train_file():
+    import tomllib
+    from importlib import resources
+
+    from exudyn_model.params import ConfigError, parse_train
+    import exudyn_model.train_physics as tp
+
+    raw = tomllib.loads(resources.files("exudyn_model.data").joinpath("paper_train.toml").read_text())
+    raw["bearings"][4]["pressure_centre"] = "+z"
+    train = parse_train(raw)
+    name = raw["bearings"][4]["name"]
+    assert tp.pressure_centre(train, name) == "+z" and tp.pressure_centre(train, "B1") == "-z"
+    tp.bearing_params(train, name)   # the key does not reach the ball-bearing parameters
+    raw["bearings"][4]["pressure_centre"] = "up"
+    with pytest.raises(ConfigError, match="pressure_centre must be one of"):
+        tp.check_train(parse_train(raw))
