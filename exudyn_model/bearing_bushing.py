@@ -29,6 +29,10 @@ from __future__ import annotations
 
 import numpy as np
 
+# bearing_connector imports this module only inside functions: no import cycle
+from exudyn_model.bearing_connector import Bearing, _BearingStepUpdate
+from exudyn_model.connectors import step_updater
+
 BEARING_TO_GLOBAL = (2, 0, 1, 3, 4)  # global index of bearing coordinate (x_a, y, z, theta_y, theta_z)
 
 
@@ -110,9 +114,6 @@ def add_bushing(mbs, seat_marker, law, p0, spin_node=None):
     ``seat_marker``; returns a bearing_connector.Bearing of kind "bushing"."""
     from exudyn.itemInterface import (ObjectGround, MarkerBodyRigid, ObjectConnectorRigidBodySpringDamper,
                                       VObjectGround, VObjectConnectorRigidBodySpringDamper)
-    from exudyn_model.bearing_connector import Bearing
-    from exudyn_model.connectors import step_updater
-
     og = mbs.AddObject(ObjectGround(referencePosition=[float(x) for x in p0], visualization=VObjectGround(show=False)))
     mg = mbs.AddMarker(MarkerBodyRigid(bodyNumber=og))
     K, C = np.asarray(law.stiffness_matrix, float), np.asarray(law.damping_matrix, float)
@@ -121,25 +122,20 @@ def add_bushing(mbs, seat_marker, law, p0, spin_node=None):
         visualization=VObjectConnectorRigidBodySpringDamper(show=False)))
     b = Bearing(law, "bushing", [obj], [mg], seat_marker)
     if law.has_ripple:
-        upd = _step_update_class()(mbs, b, K, C, spin_node)
+        upd = _BushingStepUpdate(mbs, b, K, C, spin_node)
         upd.apply(mbs, upd.phase0(mbs))
         step_updater(mbs).add(upd)
     return b
 
 
-def _step_update_class():
-    from exudyn_model.bearing_connector import _BearingStepUpdate
+class _BushingStepUpdate(_BearingStepUpdate):
+    """Per-step ripple r(phi) of both 6x6 matrices (phase as in bearing_connector)."""
 
-    class _BushingStepUpdate(_BearingStepUpdate):
-        """Per-step ripple r(phi) of both 6x6 matrices (phase as in bearing_connector)."""
+    def __init__(self, mbs, bearing, K, C, spin_node):
+        super().__init__(mbs, bearing, [], spin_node)
+        self.obj, self.K, self.C = bearing.obj, K, C
 
-        def __init__(self, mbs, bearing, K, C, spin_node):
-            super().__init__(mbs, bearing, [], spin_node)
-            self.obj, self.K, self.C = bearing.obj, K, C
-
-        def apply(self, mbs, phase):
-            r = self.factor(phase)
-            mbs.SetObjectParameter(self.obj, "stiffness", (r * self.K).tolist())
-            mbs.SetObjectParameter(self.obj, "damping", (r * self.C).tolist())
-
-    return _BushingStepUpdate
+    def apply(self, mbs, phase):
+        r = self.factor(phase)
+        mbs.SetObjectParameter(self.obj, "stiffness", (r * self.K).tolist())
+        mbs.SetObjectParameter(self.obj, "damping", (r * self.C).tolist())

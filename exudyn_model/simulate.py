@@ -148,7 +148,7 @@ class _Progress:
                   f"ETA {eta:6.1f} s", file=self.stream, flush=True)
 
 
-PRELOAD_PASSES = 6  # fixed-point passes of the static preload (two or three suffice; see static_preload)
+PRELOAD_PASSES = 6  # fixed-point passes of the static preload (the default train needs 4; see static_preload)
 
 
 def static_preload(model, settings: SolverSettings) -> None:
@@ -199,8 +199,8 @@ def static_preload(model, settings: SolverSettings) -> None:
             previous = q
     finally:
         eng.static = False
+    # the laws were refreshed at the final state inside the loop; releasing the lock changes no law
     mbs.SetObjectParameter(model.records["spin_lock"], "activeConnector", False)
-    step_updater(mbs).refresh(mbs)
 
 
 def run(model, settings: SolverSettings = SolverSettings(), progress: bool = True, preload: bool = True):

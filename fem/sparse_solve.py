@@ -84,14 +84,11 @@ def adjacency_graph(A) -> sp.csr_matrix:
     """Pattern of A + A^T without the diagonal, CSR with sorted indices (the
     undirected graph METIS orders). Values are 1 (int8)."""
     A = sp.csr_matrix(A)
-    n = A.shape[0]
     S = sp.csr_matrix((np.ones(A.nnz, dtype=np.int8), A.indices, A.indptr), shape=A.shape)
     G = (S + S.T).tocsr()
     G.setdiag(0)
     G.eliminate_zeros()
     G.sort_indices()
-    if G.shape != (n, n):  # pragma: no cover - guarded by the callers
-        raise ValueError("adjacency_graph needs a square matrix")
     return G
 
 

@@ -16,3 +16,32 @@ def load_case():
         spec.loader.exec_module(mod)
         return mod
     return load
+
+
+def _shaft_force_balance(results):
+    """{shaft: (sum of the mean bearing loads, sum of the mean mesh forces on its gears)} over
+    the steady window, in global x, y [N]: Newton's law for each shaft says they are equal."""
+    import numpy as np
+
+    m = results.window()
+    meta = results.meta
+    out = {}
+    for shaft in sorted({info["shaft"] for info in meta["bearings"].values()}):
+        Fb = sum(np.array([results[f"bearing:{b}:Fx"][m].mean(), results[f"bearing:{b}:Fy"][m].mean()])
+                 for b, info in meta["bearings"].items() if info["shaft"] == shaft)
+        Fg = np.zeros(2)
+        for pair, pg in meta["pairs"].items():
+            n = np.array(meta["line_of_action"][pair][:2])
+            F = results[f"mesh:{pair}:force"][m].mean()
+            if meta["gear_shaft"][pg["gear"]] == shaft:
+                Fg += F * n
+            if meta["gear_shaft"][pg["pinion"]] == shaft:
+                Fg -= F * n
+        out[shaft] = (Fb, Fg)
+    return out
+
+
+@pytest.fixture()
+def shaft_force_balance():
+    """shaft_force_balance(results) -> {shaft: (bearing force sum, mesh force sum)} (see above)."""
+    return _shaft_force_balance

@@ -208,26 +208,16 @@ def test_train_bushing_matrices_extend_the_cartesian_law():
         train_bushing_matrices(dyn, F, locating=True, axial_stiffness=1.0, axial_damping=0.0)
 
 
-def test_train_with_bearing_tilt_balances_forces(tilt_run):
+def test_train_with_bearing_tilt_balances_forces(tilt_run, shaft_force_balance):
     """Newton's law per shaft with moment-carrying bearings: the sum of the mean bearing
     forces equals the sum of the mean mesh forces on the shaft's gears (1 %), as without
     tilt (tests/test_system_model.py); every bearing is the full-matrix bushing."""
     model, r = tilt_run
     assert r.completed
     assert all(b.kind == "bushing" for b in model.bearings.values())
-    m = r.window()
-    meta = r.meta
-    for shaft in ("input", "intermediate", "output"):
-        Fb = sum(np.array([r[f"bearing:{b}:Fx"][m].mean(), r[f"bearing:{b}:Fy"][m].mean()])
-                 for b, info in meta["bearings"].items() if info["shaft"] == shaft)
-        Fg = np.zeros(2)
-        for pair, pg in meta["pairs"].items():
-            n = np.array(meta["line_of_action"][pair][:2])
-            F = r[f"mesh:{pair}:force"][m].mean()
-            if meta["gear_shaft"][pg["gear"]] == shaft:
-                Fg += F * n
-            if meta["gear_shaft"][pg["pinion"]] == shaft:
-                Fg -= F * n
+    balance = shaft_force_balance(r)
+    assert set(balance) == {"input", "intermediate", "output"}
+    for shaft, (Fb, Fg) in balance.items():
         assert np.linalg.norm(Fb - Fg) < 0.01 * np.linalg.norm(Fg), shaft
 
 

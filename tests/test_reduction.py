@@ -144,10 +144,12 @@ def test_partial_boundary_static_load_is_exact(beam):
     np.testing.assert_allclose(G @ m_cb, u_cb[dofs], atol=1e-12 * np.abs(u_cb).max())
 
 
-def test_partial_boundary_converges_and_full_matches_default(beam):
+def test_partial_boundary_converges_and_static_modes_are_unit_master_motions(beam):
     """Reference: the full RBE2-constrained FE model (eigsh). With a partial boundary the
     free-free frequencies still approach it from above (Rayleigh-Ritz) and fall below 1 % with
-    enough eigenmodes; `components` with all six masters is the default basis (same columns)."""
+    enough eigenmodes. Definition of a constraint mode (Craig & Bampton 1968): static mode j
+    moves its own ring rigidly by a unit master j (rigid_map column), the other boundary
+    masters and the reference ring not at all."""
     K, M, nodes, ifs, _ = beam
     T = rbe2_constraint_basis(nodes, ifs)
     w2 = spla.eigsh((T.T @ K @ T).tocsc(), k=14, M=(T.T @ M @ T).tocsc(), sigma=-1e3, return_eigenvectors=False)
@@ -155,9 +157,26 @@ def test_partial_boundary_converges_and_full_matches_default(beam):
     f_cb = craig_bampton(K, M, nodes, ifs, 24, [(0, 1, 2), (5,)]).free_frequencies()[: len(f_full)]
     assert np.all(f_cb >= f_full * (1 - 1e-9))
     assert np.max(f_cb / f_full - 1) < 1e-2
-    a = craig_bampton(K, M, nodes, ifs, 4)
-    b = craig_bampton(K, M, nodes, ifs, 4, [range(6), range(6)])
-    np.testing.assert_array_equal(a.mode_basis, b.mode_basis)
+    comps = [(0, 1, 5), (2,)]
+    cb = craig_bampton(K, M, nodes, ifs, 4, comps)
+    col = 0
+    for j, cs in enumerate(comps, start=1):
+        idx = ifs[j][1]
+        dofs = (3 * idx[:, None] + np.arange(3)).ravel()
+        G = rigid_map(nodes[idx], nodes[idx].mean(axis=0))
+        for c in cs:
+            psi = cb.mode_basis[:, col]
+            masters = np.linalg.lstsq(G, psi[dofs], rcond=None)[0]
+            np.testing.assert_allclose(psi[dofs], G @ masters, atol=1e-12)      # the ring stays rigid
+            assert masters[c] == pytest.approx(1.0, abs=1e-12)
+            for k, ck in enumerate(comps, start=1):                                # other boundary masters: 0
+                mk = np.linalg.lstsq(rigid_map(nodes[ifs[k][1]], nodes[ifs[k][1]].mean(axis=0)),
+                                     psi[(3 * ifs[k][1][:, None] + np.arange(3)).ravel()], rcond=None)[0]
+                others = [x for x in ck if not (k == j and x == c)]
+                np.testing.assert_allclose(mk[others], 0.0, atol=1e-12)
+            ref = (3 * ifs[0][1][:, None] + np.arange(3)).ravel()
+            assert np.abs(psi[ref]).max() == 0.0
+            col += 1
 
 
 def test_bad_components(beam):

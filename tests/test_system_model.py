@@ -43,21 +43,11 @@ def test_speed_ratio_equals_tooth_ratios(base):
     assert base.completed
 
 
-def test_mean_bearing_forces_balance_mean_mesh_forces(base):
+def test_mean_bearing_forces_balance_mean_mesh_forces(base, shaft_force_balance):
     """Per shaft: sum of mean bearing loads = sum of mean mesh forces on its gears (1 %)."""
-    m = base.window()
-    meta = base.meta
-    for shaft in ("input", "intermediate", "output"):
-        Fb = sum(np.array([base[f"bearing:{b}:Fx"][m].mean(), base[f"bearing:{b}:Fy"][m].mean()])
-                 for b, info in meta["bearings"].items() if info["shaft"] == shaft)
-        Fg = np.zeros(2)
-        for pair, pg in meta["pairs"].items():
-            n = np.array(meta["line_of_action"][pair][:2])
-            F = base[f"mesh:{pair}:force"][m].mean()
-            if meta["gear_shaft"][pg["gear"]] == shaft:
-                Fg += F * n
-            if meta["gear_shaft"][pg["pinion"]] == shaft:
-                Fg -= F * n
+    balance = shaft_force_balance(base)
+    assert set(balance) == {"input", "intermediate", "output"}
+    for shaft, (Fb, Fg) in balance.items():
         assert np.linalg.norm(Fb - Fg) < 0.01 * np.linalg.norm(Fg), shaft
 
 
