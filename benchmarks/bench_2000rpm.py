@@ -39,7 +39,7 @@ for _v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_v, "1")
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-CASES = ("ffrf", "rigid", "ffrf-python")
+CASES = ("ffrf", "rotor", "rigid", "ffrf-python")
 BASELINE_CASES = ("ffrf-interface", "ffrf-full-boundary")
 
 
@@ -111,7 +111,7 @@ def worker(case: str, t_end: float, step: float) -> dict:
             timing["cpu"], timing["wall"] = time.process_time() - c0, time.perf_counter() - w0
 
     exu.MainSystem.SolveDynamic = timed_solve
-    kind = "rigid" if case == "rigid" else "ffrf"
+    kind = case if case in ("rigid", "rotor") else "ffrf"
     train = load_train()
     if case == "ffrf-full-boundary":  # classic Craig-Bampton: all six masters of every seat
         import dataclasses

@@ -46,6 +46,7 @@ from fem.pipeline import ReducedShaft
 from fem.reduction import rigid_body_modes
 
 FFRF_FRAMES = ("mean_axis", "interface")
+SHAFT_BODY_KINDS = ("ffrf", "rigid", "rotor")
 
 # keys of ObjectFFRFreducedOrderInterface.GetDictionary() that are arrays
 _FFRF_ARRAYS = ("modeBasis", "massMatrixReduced", "stiffnessMatrixReduced", "xRef", "inertiaLocal", "Mtt",
@@ -190,14 +191,15 @@ def ring_quadrant_nodes(nodes: np.ndarray, ring: np.ndarray, center: np.ndarray)
 class ShaftBody:
     """A shaft in an Exudyn system and its seat markers.
 
-    kind: "ffrf" or "rigid"; mass [kg]; polar_inertia about the shaft axis
+    kind: "ffrf", "rigid" or "rotor" (exudyn_model.rotor_body); mass [kg]; polar_inertia about the shaft axis
     [kg m^2]; frame_node: rigid-body node (FFRF frame or rigid
     body node); modal_node: FFRF modal coordinates node (None when rigid);
     seat_markers: seat -> rigid marker at the seat centre; seat_position_markers:
     seat -> position marker; seat_positions: seat -> global reference position [m];
     frame: FFRF floating frame ("mean_axis" | "interface"; "" when rigid);
     mode_basis: the (3N x m) basis of the FFRF object (local displacements
-    u = mode_basis q relative to the frame; None when rigid).
+    u = mode_basis q relative to the frame; None when rigid); seat_nodes: seat ->
+    Rxyz node of the seat masters ("rotor" only; a gear may sit on it directly).
     """
 
     name: str
@@ -213,6 +215,7 @@ class ShaftBody:
     seat_mesh_nodes: dict = field(default_factory=dict)
     frame: str = ""
     mode_basis: np.ndarray | None = None
+    seat_nodes: dict = field(default_factory=dict)
 
 
 def add_shaft(mbs, reduced: ReducedShaft, origin, *, kind: str = "ffrf", omega: float = 0.0,
@@ -233,10 +236,15 @@ def add_shaft(mbs, reduced: ReducedShaft, origin, *, kind: str = "ffrf", omega: 
     from exudyn.itemInterface import MarkerBodyPosition, MarkerBodyRigid, MarkerSuperElementPosition, \
         MarkerSuperElementRigid
 
-    if kind not in ("ffrf", "rigid"):
-        raise ValueError(f"kind must be 'ffrf' or 'rigid', got {kind!r}")
+    if kind not in SHAFT_BODY_KINDS:
+        raise ValueError(f"kind must be one of {SHAFT_BODY_KINDS}, got {kind!r}")
     if not stiffness_scale > 0:
         raise ValueError(f"stiffness_scale must be > 0, got {stiffness_scale!r}")
+    if kind == "rotor":
+        from exudyn_model.rotor_body import add_rotor_shaft
+
+        return add_rotor_shaft(mbs, reduced, origin, omega=omega, stiffness_scale=stiffness_scale,
+                               stiffness_damping=stiffness_damping, gravity=gravity)
     if frame not in FFRF_FRAMES:
         raise ValueError(f"frame must be one of {FFRF_FRAMES}, got {frame!r}")
     geom, cb, mesh = reduced.geometry, reduced.model, reduced.mesh

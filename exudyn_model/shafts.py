@@ -19,13 +19,20 @@ def reduction_settings(train: TrainParams, **overrides) -> ReductionSettings:
     return replace(train.fe, **overrides) if overrides else train.fe
 
 
-def reduce_train_shaft(train: TrainParams, name: str, *, with_ffrf: bool = True,
+def reduce_train_shaft(train: TrainParams, name: str, *, with_ffrf: bool = True, with_rotor: bool = False,
                        progress: Callable[[str], None] | None = None, **overrides) -> ReducedShaft:
-    """Mesh, assemble and reduce shaft `name` of `train` (cached)."""
+    """Mesh, assemble and reduce shaft `name` of `train` (cached). with_ffrf:
+    store Exudyn's FFRF precomputations; with_rotor: store the gyroscopic
+    matrix of the stationary-frame rotor (exudyn_model.rotor_body)."""
     extra = {}
     if with_ffrf:
         from exudyn_model.bodies import ffrf_precompute
 
         extra["ffrf"] = ffrf_precompute
+    if with_rotor:
+        from functools import partial
+        from exudyn_model.rotor_body import rotor_precompute
+
+        extra["rotor"] = partial(rotor_precompute, density=train.shaft(name).geometry.material.density)
     return reduce_shaft(train.shaft(name).geometry, reduction_settings(train, **overrides), extra=extra,
                         progress=progress)

@@ -29,7 +29,8 @@ from exudyn_model.params import TrainParams
 from exudyn_model.operating_point import OperatingPoint, operating_point
 from exudyn_model import train_physics as tp
 
-SHAFT_KINDS = ("ffrf", "rigid")
+SHAFT_KINDS = ("ffrf", "rigid", "rotor")
+FLEXIBLE_KINDS = ("ffrf", "rotor")
 ENGINE_MODES = ("dynamic", "average")
 RIGID_SUPPORT_FACTOR = 100.0  # rigid shafts on "rigid" supports: k = 100 x the bearing stiffness
 
@@ -38,7 +39,9 @@ RIGID_SUPPORT_FACTOR = 100.0  # rigid shafts on "rigid" supports: k = 100 x the 
 class ModelOptions:
     """Switches of the system model (each excitation on/off, paper section 5.2).
 
-    shafts: "ffrf" | "rigid"; tvms: time-varying mesh stiffness (False: its
+    shafts: "ffrf" (ObjectFFRFreducedOrder) | "rotor" (the same Craig-Bampton
+    shaft as a linear rotor in the non-rotating frame, exudyn_model.rotor_body)
+    | "rigid"; tvms: time-varying mesh stiffness (False: its
     mean); mesh_error: Eq. 5 on/off; bearing_flexibility: bushings (True) or
     ideal supports; bearing_ripple: ball-pass variation of the bearing
     stiffness; engine: "dynamic" (T(t), Eq. 1) or "average" (T0);
@@ -187,10 +190,19 @@ def build_train(train: TrainParams, options: ModelOptions = ModelOptions(), prog
 
     # shafts
     for sp in train.shafts:
-        # bearing tilts as boundary masters only matter for flexible shafts (rigid ones take mass and inertia)
-        tilt = {"boundary": "loaded-tilt"} if (options.bearing_tilt and options.shafts == "ffrf"
-                                               and train.fe.boundary == "loaded") else {}
-        red = reduce_train_shaft(train, sp.name, with_ffrf=options.shafts == "ffrf", progress=say, **tilt)
+        # bearing tilts as boundary masters only matter for flexible shafts (rigid ones take mass and inertia);
+        # the rotor needs every master of every seat as a coordinate (rotor_body.seat_coordinates)
+        boundary = {}
+        if options.shafts == "rotor":
+            boundary = {"boundary": "full"}
+        elif options.bearing_tilt and options.shafts == "ffrf" and train.fe.boundary == "loaded":
+            boundary = {"boundary": "loaded-tilt"}
+        # one cache entry serves both flexible kinds of a "full" basis (the FFRF arrays and the rotor's
+        # gyroscopic matrix are cheap next to the reduction)
+        flexible = options.shafts in FLEXIBLE_KINDS
+        full = boundary.get("boundary", train.fe.boundary) == "full"
+        red = reduce_train_shaft(train, sp.name, with_ffrf=flexible, with_rotor=flexible and full, progress=say,
+                                 **boundary)
         origin = (sp.center_xy[0], sp.center_xy[1], sp.z_offset)
         model.shafts[sp.name] = add_shaft(mbs, red, origin, kind=options.shafts, omega=op.shaft_speeds[sp.name],
                                           stiffness_scale=options.stiffness_scale,
@@ -201,11 +213,17 @@ def build_train(train: TrainParams, options: ModelOptions = ModelOptions(), prog
         gp = tp.gear_params(train, g.name)
         m, Jz, Jx = gear_inertia(gp)
         pos = train.shaft(g.shaft).seat_position(g.seat)
-        body = mbs.CreateRigidBody(inertia=RigidBodyInertia(mass=m, inertiaTensor=np.diag([Jx, Jx, Jz])),
-                                   referencePosition=list(pos), initialAngularVelocity=[0, 0, op.shaft_speeds[g.shaft]],
-                                   nodeType=exu.NodeType.RotationRxyz, gravity=gravity, returnDict=True)
-        mg = mbs.AddMarker(MarkerBodyRigid(bodyNumber=body["bodyNumber"], localPosition=[0, 0, 0]))
-        add_gear_hub(mbs, model.shafts[g.shaft].seat_markers[g.seat], mg)
+        seat_node = model.shafts[g.shaft].seat_nodes.get(g.seat)
+        if seat_node is not None:  # rotor shaft: the gear sits on its seat's Rxyz node (an ideal hub)
+            body = _gear_on_node(mbs, seat_node, m, Jx, Jz, gravity)
+            mg = model.shafts[g.shaft].seat_markers[g.seat]
+        else:
+            body = mbs.CreateRigidBody(inertia=RigidBodyInertia(mass=m, inertiaTensor=np.diag([Jx, Jx, Jz])),
+                                       referencePosition=list(pos),
+                                       initialAngularVelocity=[0, 0, op.shaft_speeds[g.shaft]],
+                                       nodeType=exu.NodeType.RotationRxyz, gravity=gravity, returnDict=True)
+            mg = mbs.AddMarker(MarkerBodyRigid(bodyNumber=body["bodyNumber"], localPosition=[0, 0, 0]))
+            add_gear_hub(mbs, model.shafts[g.shaft].seat_markers[g.seat], mg)
         model.gears[g.name] = dict(body=body["bodyNumber"], node=body["nodeNumber"], marker=mg, params=gp, mass=m,
                                    polar_inertia=Jz)
         model.sensors[f"gear:{g.name}:position"] = mbs.AddSensor(SensorBody(
@@ -240,7 +258,7 @@ def build_train(train: TrainParams, options: ModelOptions = ModelOptions(), prog
     from exudyn_model.connectors import ball_pass_order_outer
     for bm in train.bearings:
         body = model.shafts[bm.shaft]
-        if not options.bearing_flexibility and options.shafts == "ffrf":
+        if not options.bearing_flexibility and options.shafts in FLEXIBLE_KINDS:
             law = BearingLaw(kxx=0.0, kyy=0.0, rigid=True, locating=tp.is_locating(train, bm.name))
         else:
             law = _bearing_law(train, bm.name, op, options, BearingDynamics, BearingLaw, ball_pass_order_outer)
@@ -258,6 +276,18 @@ def build_train(train: TrainParams, options: ModelOptions = ModelOptions(), prog
     _add_loads(model, mbs, LoadTorqueVector, SpinReader, step_updater, engine_series, say)
     _add_spin_lock(model, mbs)
     return model
+
+
+def _gear_on_node(mbs, node, m, Jx, Jz, gravity):
+    """A rigid gear body on an existing Rxyz node (centre of mass at the node)."""
+    from exudyn.itemInterface import LoadMassProportional, MarkerBodyMass, ObjectRigidBody, VObjectRigidBody
+
+    ob = mbs.AddObject(ObjectRigidBody(nodeNumber=node, physicsMass=m, physicsInertia=[Jx, Jx, Jz, 0.0, 0.0, 0.0],
+                                       visualization=VObjectRigidBody(show=False)))
+    if np.any(gravity):
+        mbs.AddLoad(LoadMassProportional(markerNumber=mbs.AddMarker(MarkerBodyMass(bodyNumber=ob)),
+                                         loadVector=list(gravity)))
+    return {"bodyNumber": ob, "nodeNumber": node}
 
 
 def _add_spin_lock(model, mbs):

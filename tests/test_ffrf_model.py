@@ -1,4 +1,5 @@
-"""FFRF shafts in the assembled train against the full FE model.
+"""Flexible shafts (FFRF and stationary-frame rotor) in the assembled train
+against the full FE model.
 
 Reference: the full (unreduced) FE model of the input shaft with the same
 RBE2 seat interfaces (fem.reduction.rbe2_constraint_basis), clamped at its
@@ -6,7 +7,8 @@ reference interface (the FFRF floating frame follows that interface), loaded
 by the forces that act on the shaft in the train's static equilibrium
 (engine torque at the coupling, mesh force and torque at the gear, bearing
 reactions); solved with a sparse direct solver. Craig-Bampton static
-completeness says the reduced model must reproduce it.
+completeness says the reduced model must reproduce it, whichever body
+formulation carries it.
 """
 import numpy as np
 import pytest
@@ -17,10 +19,10 @@ from exudyn_model.simulate import SolverSettings, static_preload
 from exudyn_model.train import ModelOptions, build_train
 
 
-@pytest.fixture(scope="module")
-def static_train():
+@pytest.fixture(scope="module", params=["ffrf", "rotor"])
+def static_train(request):
     train = load_train()
-    model = build_train(train, ModelOptions(shafts="ffrf", engine="average", tvms=False, mesh_error=False,
+    model = build_train(train, ModelOptions(shafts=request.param, engine="average", tvms=False, mesh_error=False,
                                             bearing_ripple=False))
     model.mbs.Assemble()
     # the reference has no centrifugal loads: solve the static problem at rest
@@ -45,11 +47,20 @@ def test_gear_seat_static_deflection_equals_full_fe(static_train):
     OV = exu.OutputVariableType
     C = exu.ConfigurationType.Initial
     body = model.shafts["input"]
-    red = reduce_train_shaft(train, "input")
-    geom, cb = red.geometry, red.model
     A = np.asarray(mbs.GetNodeOutput(body.frame_node, OV.RotationMatrix, configuration=C)).reshape(3, 3)
-    q = np.asarray(mbs.GetNodeOutput(body.modal_node, OV.Coordinates, configuration=C))
-    u_red = (cb.mode_basis @ q).reshape(-1, 3)
+    if body.kind == "rotor":  # seat masters in the global frame -> relative to B1, in B1's frame
+        red = reduce_train_shaft(train, "input", with_ffrf=True, with_rotor=True, boundary="full")
+        geom, cb = red.geometry, red.model
+        s_b1, s_g = (np.asarray(mbs.GetNodeOutput(body.seat_nodes[k], OV.Coordinates, configuration=C))
+                     for k in ("B1", "G33"))
+        d = np.array([0.0, 0.0, geom.seat("G33").z_center - geom.seat("B1").z_center])
+        rel = np.r_[s_g[:3] - s_b1[:3] - np.cross(s_b1[3:], d), s_g[3:] - s_b1[3:]]
+        m_red = np.r_[A.T @ rel[:3], A.T @ rel[3:]]
+    else:
+        red = reduce_train_shaft(train, "input")
+        geom, cb = red.geometry, red.model
+        q = np.asarray(mbs.GetNodeOutput(body.modal_node, OV.Coordinates, configuration=C))
+        u_red = (cb.mode_basis @ q).reshape(-1, 3)
 
     # loads on the shaft in global coordinates -> frame coordinates, 6 per interface
     pair = train.gear_pair("pair1")
@@ -79,7 +90,8 @@ def test_gear_seat_static_deflection_equals_full_fe(static_train):
     center = mesh_full.nodes[ring].mean(axis=0)
     G = rigid_map(mesh_full.nodes[ring], center)
     m_full = np.linalg.lstsq(G, u_full[ring].ravel(), rcond=None)[0]
-    m_red = np.linalg.lstsq(G, u_red[ring].ravel(), rcond=None)[0]
+    if body.kind != "rotor":
+        m_red = np.linalg.lstsq(G, u_red[ring].ravel(), rcond=None)[0]
     lateral_full, lateral_red = np.linalg.norm(m_full[:2]), np.linalg.norm(m_red[:2])
     # deflection of the gear seat against the reference bearing B1's frame: lateral (a small
     # number: the frame tilts with B1), tilt and twist
@@ -89,20 +101,22 @@ def test_gear_seat_static_deflection_equals_full_fe(static_train):
     assert m_red[5] == pytest.approx(m_full[5], rel=0.01)  # twist of the gear seat against B1
 
 
-# ---------------------------------------------------------------- FFRF versus rigid shafts
-def test_stiff_ffrf_train_equals_rigid_train():
-    """Shaft stiffness x 1e4: the FFRF train reproduces the rigid-shaft train
-    (same gears, bearings, loads, interfaces) within 0.5 % in mean and RMS
-    mesh force and mean bearing forces (a 20 ms run from the static preload;
-    shorter windows leave part of a slow bearing-force oscillation in the means)."""
+# ---------------------------------------------------------------- flexible versus rigid shafts
+@pytest.mark.parametrize("flexible", ["ffrf", "rotor"])
+def test_stiff_ffrf_train_equals_rigid_train(flexible):
+    """Shaft stiffness x 1e4: the flexible train (FFRF or rotor) reproduces the
+    rigid-shaft train (same gears, bearings, loads, interfaces) within 0.5 % in
+    mean and RMS mesh force and mean bearing forces (a 20 ms run from the static
+    preload; shorter windows leave part of a slow bearing-force oscillation in the
+    means)."""
     from exudyn_model.simulate import run
 
     train = load_train()
     res = {}
-    for kind, scale in (("rigid", 1.0), ("ffrf", 1e4)):
+    for kind, scale in (("rigid", 1.0), (flexible, 1e4)):
         model = build_train(train, ModelOptions(shafts=kind, stiffness_scale=scale, engine="average"))
         res[kind] = run(model, SolverSettings(t_end=0.02), progress=False)
-    a, b = res["rigid"], res["ffrf"]
+    a, b = res["rigid"], res[flexible]
     ma, mb = a.window(), b.window()
     for pair in ("pair1", "pair2"):
         Fa, Fb = a[f"mesh:{pair}:force"][ma], b[f"mesh:{pair}:force"][mb]
@@ -114,7 +128,8 @@ def test_stiff_ffrf_train_equals_rigid_train():
         assert np.linalg.norm(Fb - Fa) <= 5e-3 * np.linalg.norm(Fa), name
 
 
-def test_flexible_shafts_lower_the_natural_frequencies():
+@pytest.mark.parametrize("flexible", ["ffrf", "rotor"])
+def test_flexible_shafts_lower_the_natural_frequencies(flexible):
     """Linearized modes (exudyn_model.linear_modes). Reference: Rayleigh's
     theorem / Courant interlacing: the rigid-shaft train is the FFRF train
     with its modal coordinates constrained, so the k-th natural frequency of
@@ -125,8 +140,8 @@ def test_flexible_shafts_lower_the_natural_frequencies():
 
     train = load_train()
     rigid = linear_modes(build_train(train, ModelOptions(shafts="rigid")))
-    stiff = linear_modes(build_train(train, ModelOptions(shafts="ffrf", stiffness_scale=1e4)))
-    flex = linear_modes(build_train(train, ModelOptions(shafts="ffrf")))
+    stiff = linear_modes(build_train(train, ModelOptions(shafts=flexible, stiffness_scale=1e4)))
+    flex = linear_modes(build_train(train, ModelOptions(shafts=flexible)))
     n = len(rigid.frequencies)
     assert len(flex.frequencies) > n
     assert np.all(flex.frequencies[:n] <= rigid.frequencies * (1 + 1e-6))

@@ -1,0 +1,139 @@
+"""The stationary-frame Craig-Bampton rotor (exudyn_model.rotor_body).
+
+References: (1) the change to seat coordinates is a change of basis of the
+Craig-Bampton free basis, so the free-free frequencies of the reduced body
+(fem.reduction.CraigBamptonModel.free_frequencies, itself checked against
+the full FE model in tests/test_reduction.py) must be unchanged; (2) elastic
+forces vanish for any rigid motion (K Phi = 0), whatever the spin angle;
+(3) the FFRF body (ObjectFFRFreducedOrder) with the same Craig-Bampton basis
+is the reference in the train.
+"""
+import dataclasses
+
+import numpy as np
+import pytest
+
+from exudyn_model.params import load_train
+from exudyn_model.rotor_body import rotor_matrices, seat_coordinates, spin_vector
+from exudyn_model.shafts import reduce_train_shaft
+
+
+@pytest.fixture(scope="module")
+def output_shaft():
+    return reduce_train_shaft(load_train(), "output", with_ffrf=True, with_rotor=True, boundary="full")
+
+
+def test_seat_coordinates_keep_the_free_frequencies(output_shaft):
+    """Reference: CraigBamptonModel.free_frequencies (the same space, other coordinates)."""
+    import scipy.linalg as sla
+
+    cb = output_shaft.model
+    m = rotor_matrices(cb)
+    w2 = np.sort(sla.eigh(m["stiffness"], m["mass"], eigvals_only=True))
+    f = np.sqrt(np.abs(w2[6:])) / (2 * np.pi)
+    np.testing.assert_allclose(f, cb.free_frequencies(), rtol=1e-8)
+    assert np.all(np.abs(w2[:6]) < 1e-6 * w2[6])  # six rigid-body modes
+
+
+def test_seat_coordinates_are_the_seat_motions(output_shaft):
+    """z = T s: a unit master of seat j gives the static mode of that master
+    (q_j = 1) plus nothing else when the reference seat stays fixed; a rigid
+    translation of every seat gives the rigid-body mode alone."""
+    cb = output_shaft.model
+    T, T_inv = seat_coordinates(cb)
+    n_seats = len(cb.interface_names)
+    np.testing.assert_allclose(T @ T_inv, np.eye(len(T)), atol=1e-12)
+    s = np.zeros(len(T))
+    s[6 * 2 + 1] = 1.0  # seat 3, u_y
+    z = T @ s
+    expect = np.zeros(len(T))
+    expect[6 * 2 + 1] = 1.0  # q of seat 3 (interfaces 2..n follow the six rigid amplitudes)
+    np.testing.assert_allclose(z, expect, atol=1e-12)
+    s = np.zeros(len(T))
+    s[0:6 * n_seats:6] = 1.0  # every seat moves by u_x = 1
+    z = T @ s
+    expect = np.zeros(len(T))
+    expect[0] = 1.0
+    np.testing.assert_allclose(z, expect, atol=1e-12)
+
+
+def test_no_elastic_force_for_rigid_motion_at_any_spin_angle(output_shaft):
+    """Reference: K Phi = 0. A spin angle of 1000 rad (2 s at 468 rad/s) plus a
+    rigid translation and tilt gives elastic forces below 1e-3 N (round-off of
+    stiffness entries up to ~1e10 N/m times the 1000 rad; measured 2e-6 N),
+    against > 10 N for a 1 mrad twist of one seat."""
+    cb = output_shaft.model
+    m = rotor_matrices(cb)
+    n_seats = len(cb.interface_names)
+    s = 1000.0 * spin_vector(n_seats, cb.n_eigen)
+    z_c = np.array(cb.interface_centers)[:, 2]
+    tilt = 1e-3
+    for j in range(n_seats):  # rigid tilt about x: u_y = -theta_x z (u = theta x x)
+        s[6 * j + 1] += -tilt * z_c[j]
+        s[6 * j + 3] += tilt
+        s[6 * j + 0] += 1e-4
+    f = m["stiffness"] @ s
+    assert np.max(np.abs(f)) < 1e-3
+    # and a real deformation does load the seats (the test can fail)
+    s[6 * 1 + 5] += 1e-3
+    assert np.max(np.abs(m["stiffness"] @ s)) > 10.0
+
+
+def test_needs_all_six_masters_at_every_seat():
+    red = reduce_train_shaft(load_train(), "output", with_ffrf=False)
+    with pytest.raises(ValueError, match="boundary = 'full'"):
+        seat_coordinates(red.model)
+
+
+def test_gyroscopic_matrix_in_seat_coordinates_is_skew_and_spin_free(output_shaft):
+    """Reference: the gyroscopic matrix is skew (fem.spin) and, in seat
+    coordinates, has the shaft's polar inertia J_p on the rigid tilt pair:
+    Phi_tilt^T G Phi_tilt = +-J_p (a rigid spinning body, Genta 2005, ch. 4)."""
+    cb = output_shaft.model
+    m = rotor_matrices(cb, output_shaft.extra["rotor"]["gyroscopic_free"])
+    G = m["gyroscopic"]
+    np.testing.assert_allclose(G, -G.T, atol=1e-12 * np.abs(G).max())
+    n_seats = len(cb.interface_names)
+    e = spin_vector(n_seats, cb.n_eigen)
+    assert np.max(np.abs(G @ e)) < 1e-9 * np.abs(G).max()
+    z_c = np.array(cb.interface_centers)[:, 2]
+    tx, ty = np.zeros(len(G)), np.zeros(len(G))
+    for j in range(n_seats):  # rigid tilts about the origin: u = theta x x
+        tx[6 * j + 1], tx[6 * j + 3] = -z_c[j], 1.0
+        ty[6 * j + 0], ty[6 * j + 4] = z_c[j], 1.0
+    Jp = cb.inertia[2, 2]
+    assert abs(tx @ G @ ty) == pytest.approx(Jp, rel=1e-3)
+
+
+def test_rotor_train_equals_ffrf_train():
+    """The same Craig-Bampton shafts (boundary "full") as ObjectFFRFreducedOrder
+    bodies and as stationary-frame rotors in the default train, 10 ms from the
+    static preload (the start transient, the most demanding part): the mesh-force
+    histories agree to 1 % of their fluctuation (measured 0.2 %; the time-step
+    error at h = 1e-5 s is 1.1-1.5 %, docs/performance.md), the mean bearing
+    forces to 1 % of max(|mean|, fluctuation) (measured <= 0.45 %, B3 x and B7 y, whose
+    means are smaller than their fluctuation) and every bearing-force history to 10 % of
+    its fluctuation (measured <= 7.5 %: B3 and B7, lightly loaded, and the bearings of
+    the fast output shaft; the two formulations differ in the second-order spin
+    terms, docs/rotor_body.md)."""
+    from exudyn_model.simulate import SolverSettings, run
+    from exudyn_model.train import ModelOptions, build_train
+
+    train = load_train()
+    train = dataclasses.replace(train, fe=dataclasses.replace(train.fe, boundary="full"))
+    res = {kind: run(build_train(train, ModelOptions(shafts=kind)), SolverSettings(t_end=0.01), progress=False)
+           for kind in ("ffrf", "rotor")}
+    a, b = res["ffrf"], res["rotor"]
+    rel = {}
+    for pair in ("pair1", "pair2"):
+        Fa, Fb = a[f"mesh:{pair}:force"], b[f"mesh:{pair}:force"]
+        assert np.std(Fa) > 5e3  # a real transient, not a flat line
+        rel[pair] = np.sqrt(np.mean((Fa - Fb) ** 2)) / np.std(Fa)
+    for name in a.meta["bearings"]:
+        for c in "xy":
+            Fa, Fb = a[f"bearing:{name}:F{c}"], b[f"bearing:{name}:F{c}"]
+            rel[f"{name}{c} mean"] = abs(Fb.mean() - Fa.mean()) / max(abs(Fa.mean()), np.std(Fa))
+            rel[f"{name}{c}"] = np.sqrt(np.mean((Fa - Fb) ** 2)) / np.std(Fa)
+    assert max(rel["pair1"], rel["pair2"]) < 0.01, rel
+    assert max(v for k, v in rel.items() if k.endswith("mean")) < 0.01, rel
+    assert max(v for k, v in rel.items() if k.startswith("B") and not k.endswith("mean")) < 0.10, rel
