@@ -65,6 +65,7 @@ class GearMesh:
     constraints: tuple
     symbolic: object = None
     sensors: dict = field(default_factory=dict)
+    user_function: object = None  # the installed springForceUserFunction (Python or symbolic), if any
 
 
 def _node_state(mbs, node):
@@ -196,7 +197,7 @@ def _install_symbolic_contact(mbs, mesh: GearMesh):
     sym = CreateSymbolicUserFunction(mbs, uf, "springForceUserFunction", mesh.spring)
     mbs.SetObjectParameter(mesh.spring, "springForceUserFunction", sym)
     keep_alive(mbs, sym)
-    mesh.symbolic = sym
+    mesh.symbolic = mesh.user_function = sym
 
 
 def _install_python_law(mbs, mesh: GearMesh):
@@ -230,6 +231,7 @@ def _install_python_law(mbs, mesh: GearMesh):
 
     mbs.SetObjectParameter(mesh.spring, "springForceUserFunction", uf)
     keep_alive(mbs, uf)
+    mesh.user_function = uf
 
 
 def add_mesh_sensors(mbs, mesh: GearMesh, store=True):

@@ -182,6 +182,12 @@ def static_preload(model, settings: SolverSettings) -> None:
     ss.staticSolver.verboseMode = 0
     C = exu.ConfigurationType
     previous = None
+    # contact loss: the unloaded start (delta = 0) has open flanks, i.e. no mesh stiffness and a
+    # singular static problem; the loaded equilibrium has closed flanks, where the contact law
+    # equals the linear one, so the static solve uses the linear law
+    contact = [m for m in model.meshes.values() if m.law.contact_loss and m.user_function is not None]
+    for m in contact:
+        mbs.SetObjectParameter(m.spring, "springForceUserFunction", 0)
     try:
         for _ in range(PRELOAD_PASSES):
             try:
@@ -199,6 +205,8 @@ def static_preload(model, settings: SolverSettings) -> None:
             previous = q
     finally:
         eng.static = False
+        for m in contact:
+            mbs.SetObjectParameter(m.spring, "springForceUserFunction", m.user_function)
     # the laws were refreshed at the final state inside the loop; releasing the lock changes no law
     mbs.SetObjectParameter(model.records["spin_lock"], "activeConnector", False)
 

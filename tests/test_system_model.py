@@ -150,3 +150,19 @@ def test_static_preload_is_the_equilibrium_of_the_start_laws(train):
     F = {name: float(mbs.GetSensorValues(m.sensors["force"])) for name, m in model.meshes.items()}
     g1, g2 = model.meshes["pair1"].geometry, model.meshes["pair2"].geometry
     assert F["pair1"] * g1.base_radius_gear == pytest.approx(F["pair2"] * g2.base_radius_pinion, rel=1e-6)
+
+
+def test_contact_loss_train_starts_from_the_loaded_equilibrium(train):
+    """With contact loss the unloaded start has open flanks (no mesh stiffness): the
+    static preload solves with the linear law and switches the contact law back on.
+    References: the same torque balance of the intermediate shaft as above at t = 0
+    (the loaded flanks are closed, where both laws agree) and F >= 0 over the run
+    (the law itself)."""
+    model = build_train(train, ModelOptions(shafts="rigid", contact_loss=True))
+    r = run(model, SolverSettings(t_end=0.005), progress=False)
+    assert r.completed
+    g1, g2 = model.meshes["pair1"].geometry, model.meshes["pair2"].geometry
+    F1, F2 = r["mesh:pair1:force"], r["mesh:pair2:force"]
+    assert F1[0] * g1.base_radius_gear == pytest.approx(F2[0] * g2.base_radius_pinion, rel=1e-3)
+    assert F1.min() >= 0.0 and F2.min() >= 0.0
+    assert F1.max() > 2 * F1[0]  # the run is dynamic (the start transient), not a copy of the statics
