@@ -1,6 +1,6 @@
-"""Speed of the default power train at 2000 r/min: FFRF vs rigid shafts vs Python mesh law.
+"""Speed of the default power train at 2000 r/min: FFRF vs rotor vs rigid shafts vs Python mesh law.
 
-    python benchmarks/bench_2000rpm.py [--t-end 0.01] [--repeat 1] [--cases ffrf rigid ffrf-python]
+    python benchmarks/bench_2000rpm.py [--t-end 0.01] [--repeat 1] [--cases ffrf rotor rigid ffrf-python rotor-python]
                                        [--baseline] [--step 1e-5]
 
 Each case is the default train (``load_train()``, ``ModelOptions()``) solved
@@ -10,9 +10,12 @@ fresh subprocess, so build time, caches and peak memory do not leak from one
 case into the next:
 
   ffrf         FFRF (Craig-Bampton, ObjectFFRFreducedOrder) shafts, C++ per-step connector path
+  rotor        the Craig-Bampton shafts (boundary "full") as linear rotors in the non-rotating
+               frame (exudyn_model.rotor_body: constant-matrix ObjectGenericODE2 on Rxyz seat nodes)
   rigid        the same train with rigid shafts
   ffrf-python  FFRF shafts, gear-mesh law in a plain Python user function per Newton
                iteration (``add_gear_mesh(method="python")``) instead of the per-step update
+  rotor-python the same with rotor shafts (where the Python callbacks are a larger share)
   ffrf-interface  (only with --baseline) FFRF with the pre-fix settings: floating frame
                on the first seat (``add_shaft(frame="interface")``), four-node seat
                position markers, Exudyn's modifiedNewtonContractivity 0.5
@@ -39,7 +42,7 @@ for _v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_v, "1")
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-CASES = ("ffrf", "rotor", "rigid", "ffrf-python")
+CASES = ("ffrf", "rotor", "rigid", "ffrf-python", "rotor-python")
 BASELINE_CASES = ("ffrf-interface", "ffrf-full-boundary")
 
 
@@ -95,7 +98,7 @@ def worker(case: str, t_end: float, step: float) -> dict:
 
     if case == "ffrf-interface":
         _patch_baseline()
-    if case == "ffrf-python":
+    if case.endswith("-python"):
         import functools
         import exudyn_model.mesh_connector as mc
 
@@ -111,7 +114,7 @@ def worker(case: str, t_end: float, step: float) -> dict:
             timing["cpu"], timing["wall"] = time.process_time() - c0, time.perf_counter() - w0
 
     exu.MainSystem.SolveDynamic = timed_solve
-    kind = case if case in ("rigid", "rotor") else "ffrf"
+    kind = case.split("-")[0] if case.split("-")[0] in ("rigid", "rotor") else "ffrf"
     train = load_train()
     if case == "ffrf-full-boundary":  # classic Craig-Bampton: all six masters of every seat
         import dataclasses
@@ -178,6 +181,9 @@ def main(argv=None) -> None:
     if "ffrf" in by and "rigid" in by:
         print(f"FFRF / rigid wall time: {by['ffrf']['wall'] / by['rigid']['wall']:.1f} x "
               f"(CPU: {by['ffrf']['cpu'] / by['rigid']['cpu']:.1f} x)")
+    if "rotor" in by and "rigid" in by:
+        print(f"rotor / rigid wall time: {by['rotor']['wall'] / by['rigid']['wall']:.1f} x "
+              f"(CPU: {by['rotor']['cpu'] / by['rigid']['cpu']:.1f} x)")
     if "ffrf" in by and "ffrf-interface" in by:
         print(f"speed-up of the fix (CPU): {by['ffrf-interface']['cpu'] / by['ffrf']['cpu']:.2f} x")
 

@@ -1,6 +1,6 @@
 """The steady 2000 r/min case of the paper (section 5.2), figures and summary.
 
-    python cases/run_2000rpm.py [--config FILE.toml] [--out DIR] [--shafts ffrf|rotor|rigid] [--t-end S] [--step S] [--rel-tol X] [--bearing-tilt]
+    python cases/run_2000rpm.py [--config FILE.toml] [--out DIR] [--shafts rotor|ffrf|rigid] [--t-end S] [--step S] [--rel-tol X] [--bearing-tilt]
                                 [--engine analytic|multibody] [--coupling two-stage|coupled]
                                 [--crankshaft rigid|ffrf]
 
@@ -72,12 +72,13 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--config", default=None, help="train TOML (default: the embedded paper train)")
     ap.add_argument("--out", default="results/run_2000rpm", help="output folder (default: %(default)s)")
-    ap.add_argument("--shafts", choices=("ffrf", "rotor", "rigid"), default="ffrf",
-                    help="shaft model: ffrf (ObjectFFRFreducedOrder), rotor (the same Craig-Bampton shafts as "
-                         "linear rotors in the non-rotating frame, ~10x faster, docs/rotor_body.md) or rigid "
-                         "(default: %(default)s)")
-    ap.add_argument("--t-end", type=float, default=0.2,
-                    help="simulated time per run [s]; the last 60 %% is the steady window (default: %(default)s)")
+    ap.add_argument("--shafts", choices=("rotor", "ffrf", "rigid"), default="rotor",
+                    help="shaft model: rotor (the Craig-Bampton shafts as linear rotors in the non-rotating "
+                         "frame, docs/rotor_body.md), ffrf (the same shafts as ObjectFFRFreducedOrder bodies, "
+                         "9x slower, the reference) or rigid (default: %(default)s)")
+    ap.add_argument("--t-end", type=float, default=0.5,
+                    help="simulated time per run [s]; the last 60 %% is the steady window, its length sets the "
+                         "spectrum's bin width (0.5 s: 3.3 Hz) (default: %(default)s)")
     ap.add_argument("--step", type=float, default=1e-5, help="time step [s] (default: %(default)s)")
     ap.add_argument("--rel-tol", type=float, default=1e-5,
                     help="Newton relative tolerance (default: %(default)s; 1e-4 is 17 %% faster and within 2 N "

@@ -10,7 +10,7 @@ Two ways (``train.ModelOptions(engine_model="multibody", coupling=...)``):
   series in half engine orders of the crank angle,
   T(alpha) = T0 + sum_k a_k cos(k alpha/2) + b_k sin(k alpha/2) (paper Eq. 1; the
   form of excitation.engine_orders.torque_fourier), and this series replaces the
-  analytic one on the train's existing per-step torque path (train._EngineAndGovernor).
+  analytic one on the train's existing per-step torque path (train_loads.EngineAndGovernor).
 * ``"coupled"``: the engine in the train's own system, its flange joined to the
   input shaft by a flexible coupling (exudyn_model.engine_coupling_coupled).
 
@@ -97,7 +97,7 @@ class EngineTorqueSeries:
     cycle: tuple = (0.0, 0.0)
 
     def as_tuple(self):
-        """(t0, a, b) in the form train._engine_series returns."""
+        """(t0, a, b) in the form train_loads.engine_series returns."""
         return float(self.t0), np.asarray(self.a, float), np.asarray(self.b, float)
 
     def __call__(self, alpha):
@@ -188,7 +188,7 @@ def two_stage_series(train=None, crankshaft: str = "rigid", n_orders: int = 48,
 
 
 def engine_series(train, options, op, precomputed=None):
-    """train._engine_series for engine_model="multibody": (t0, a, b). Two-stage:
+    """train_loads.engine_series for engine_model="multibody": (t0, a, b). Two-stage:
     the multibody engine's series (`precomputed` EngineTorqueSeries, else run
     here), only its mean with engine="average". Coupled: (0, [], []) - the engine
     bodies deliver the torque themselves."""

@@ -58,7 +58,7 @@ def seat_coordinates(cb) -> tuple[np.ndarray, np.ndarray]:
     seat), eta (fixed-interface modes)]. Seat j moves by
     s_j = R_j r + q_j (q_1 = 0 for the reference seat), with R_j the rigid map
     of the seat centre (u = t + theta x c_j, theta), and eta stays. Returns
-    (T, s_to_z): T maps s = [s_1, ..., s_n, eta] to z (z = T s), so
+    (T, T^-1) with T mapping s = [s_1, ..., s_n, eta] to z (z = T s), so
     M_s = T^T M_z T, K_s = T^T K_z T. Needs all six masters at every seat.
     """
     n_seats = len(cb.interface_names)
@@ -109,25 +109,20 @@ def rotor_matrices(cb, gyroscopic_free=None, stiffness_scale: float = 1.0,
     not a vibration. J transforms as an operator (J_s = T^-1 J_z T)."""
     if not stiffness_scale > 0:
         raise ValueError(f"stiffness_scale must be > 0, got {stiffness_scale!r}")
-    T, _ = seat_coordinates(cb)
+    T, T_inv = seat_coordinates(cb)
     Kz = np.array(cb.free_basis_stiffness, float)
     Kz[:6, :] = 0.0
     Kz[:, :6] = 0.0
     M = T.T @ np.asarray(cb.free_basis_mass, float) @ T
     K = stiffness_scale * (T.T @ Kz @ T)
     out = {"mass": 0.5 * (M + M.T), "stiffness": 0.5 * (K + K.T)}
+    e = spin_vector(len(cb.interface_names), cb.n_eigen)
+    Me = out["mass"] @ e
+    P = np.eye(len(e)) - np.outer(e, Me) / (e @ Me)  # M-orthogonal complement of the rigid spin
     if gyroscopic_free is not None:
-        G = T.T @ np.asarray(gyroscopic_free, float) @ T
-        e = spin_vector(len(cb.interface_names), cb.n_eigen)
-        Me = out["mass"] @ e
-        P = np.eye(len(e)) - np.outer(e, Me) / (e @ Me)
-        G = P.T @ G @ P
+        G = P.T @ (T.T @ np.asarray(gyroscopic_free, float) @ T) @ P
         out["gyroscopic"] = 0.5 * (G - G.T)
     if rotation_generator_free is not None:
-        _, T_inv = seat_coordinates(cb)
-        e = spin_vector(len(cb.interface_names), cb.n_eigen)
-        Me = out["mass"] @ e
-        P = np.eye(len(e)) - np.outer(e, Me) / (e @ Me)
         out["rotation_generator"] = T_inv @ np.asarray(rotation_generator_free, float) @ T @ P
     return out
 

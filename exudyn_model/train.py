@@ -39,9 +39,10 @@ RIGID_SUPPORT_FACTOR = 100.0  # rigid shafts on "rigid" supports: k = 100 x the 
 class ModelOptions:
     """Switches of the system model (each excitation on/off, paper section 5.2).
 
-    shafts: "ffrf" (ObjectFFRFreducedOrder) | "rotor" (the same Craig-Bampton
-    shaft as a linear rotor in the non-rotating frame, exudyn_model.rotor_body)
-    | "rigid"; tvms: time-varying mesh stiffness (False: its
+    shafts: "rotor" (default: the Craig-Bampton shafts as linear rotors in the
+    non-rotating frame, exudyn_model.rotor_body, docs/rotor_body.md) | "ffrf"
+    (the same shafts as ObjectFFRFreducedOrder bodies, the reference the rotor is
+    checked against; 9x slower) | "rigid"; tvms: time-varying mesh stiffness (False: its
     mean); mesh_error: Eq. 5 on/off; bearing_flexibility: bushings (True) or
     ideal supports; bearing_ripple: ball-pass variation of the bearing
     stiffness; engine: "dynamic" (T(t), Eq. 1) or "average" (T0);
@@ -65,7 +66,7 @@ class ModelOptions:
     depends on the mounting the train file does not give (docs/connectors.md).
     """
 
-    shafts: str = "ffrf"
+    shafts: str = "rotor"
     tvms: bool = True
     mesh_error: bool = True
     bearing_flexibility: bool = True
@@ -150,21 +151,6 @@ def gear_inertia(gear) -> tuple[float, float, float]:
     return m, Jz, Jx
 
 
-def _engine_series(train, options, op, precomputed=None):
-    if options.engine_model == "multibody":
-        from exudyn_model.engine_coupling import engine_series
-
-        return engine_series(train, options, op, precomputed)
-    from exudyn_model.excitation.engine_orders import torque_fourier
-    from exudyn_model.excitation.indicator import default_indicator
-
-    eng = tp.engine_params(train)
-    if options.engine == "average":
-        return op.engine_torque, np.zeros(0), np.zeros(0)
-    t0, a, b = torque_fourier(eng, default_indicator(), options.n_engine_orders)
-    return t0, a, b
-
-
 def build_train(train: TrainParams, options: ModelOptions = ModelOptions(), progress=None,
                 engine_series=None) -> TrainModel:
     """Build (not assemble) the Exudyn system of `train` (see module docstring).
@@ -178,6 +164,7 @@ def build_train(train: TrainParams, options: ModelOptions = ModelOptions(), prog
                                          add_bearing_sensor, add_gear_hub, add_gear_mesh, add_mesh_sensors,
                                          step_updater)
     from exudyn_model.shafts import reduce_train_shaft
+    from exudyn_model.train_loads import add_loads
 
     say = progress or (lambda msg: None)
     tp.check_train(train)
@@ -273,7 +260,7 @@ def build_train(train: TrainParams, options: ModelOptions = ModelOptions(), prog
         add_bearing_sensor(mbs, brg)
         model.bearings[bm.name] = brg
     # engine torque + governor on the coupling seat of the input shaft, road load on the output shaft
-    _add_loads(model, mbs, LoadTorqueVector, SpinReader, step_updater, engine_series, say)
+    add_loads(model, mbs, LoadTorqueVector, SpinReader, step_updater, engine_series, say)
     _add_spin_lock(model, mbs)
     return model
 
@@ -338,85 +325,3 @@ def _bearing_law(train, name, op, options, BearingDynamics, BearingLaw, bpo):
         return BearingLaw(kxx=K[0, 0], kyy=K[1, 1], cxx=C[0, 0], cyy=C[1, 1], locating=locating, kzz=K[2, 2],
                           czz=C[2, 2], stiffness_matrix=K, damping_matrix=C, **ripple)
     return BearingLaw(kxx=kx, kyy=ky, cxx=cx, cyy=cy, locating=locating, kzz=kz, czz=cz, **ripple)
-
-
-class _EngineAndGovernor:
-    """Per-step engine torque T(theta) (Eq. 1 Fourier series in the crank
-    angle, the input gear's actual angle) plus a PI speed governor on the
-    engine speed; the road load is constant. Evaluated at the predicted
-    end-of-step angle, like the mesh law."""
-
-    def __init__(self, model, load, reader, series, sense, J_eq):
-        self.model, self.load, self.reader = model, load, reader
-        self.t0, self.a, self.b = series
-        self.k = 0.5 * np.arange(1, len(self.a) + 1)
-        self.sense = sense
-        self.w0 = model.op.engine_speed
-        self.kp = J_eq / model.options.governor_time
-        self.ki = self.kp / model.options.governor_integral_time
-        self.integral = 0.0
-        self.t_last = 0.0
-        self.static = False  # True during the static preload: apply the mean torque T0 only
-        self.log_t, self.log_T = [], []
-
-    def engine_torque(self, theta):
-        if len(self.a) == 0:
-            return self.t0
-        ph = self.k * theta
-        return self.t0 + float(np.cos(ph) @ self.a + np.sin(ph) @ self.b)
-
-    def __call__(self, mbs, t_end, h):
-        if self.static:
-            mbs.SetLoadParameter(self.load, "loadVector", [0.0, 0.0, self.sense * self.t0])
-            return
-        th, w = self.reader.angle_rate(mbs)
-        th, w = self.sense * th, self.sense * w
-        if 0 < h and abs(h * w) < 1.0:
-            th += h * w
-            err = w - self.w0
-            self.integral += err * (t_end - self.t_last)
-            self.t_last = t_end
-        else:
-            err = w - self.w0
-        T = self.engine_torque(th) - self.kp * err - self.ki * self.integral
-        mbs.SetLoadParameter(self.load, "loadVector", [0.0, 0.0, self.sense * T])
-        self.log_t.append(t_end)
-        self.log_T.append(T)
-
-
-def _add_loads(model, mbs, LoadTorqueVector, SpinReader, step_updater, precomputed=None, say=None):
-    train, op = model.train, model.op
-    shaft_in = train.shafts[0]
-    coupling = next((s.name for s in shaft_in.geometry.seats if s.kind == "coupling"), shaft_in.geometry.seats[0].name)
-    sense_in = 1 if op.shaft_speeds[shaft_in.name] > 0 else -1
-    series = _engine_series(train, model.options, op, precomputed)
-    model.engine_series = series
-    gin = next(g.name for g in train.gears if g.shaft == shaft_in.name)
-    model.input_gear = gin
-    J_eq = sum(_polar_inertia(model, s.name) * (op.shaft_speeds[s.name] / op.engine_speed) ** 2
-               for s in train.shafts)
-    if model.options.engine_model == "multibody" and model.options.coupling == "coupled":
-        from exudyn_model.engine_coupling_coupled import add_coupled_engine
-
-        add_coupled_engine(model, mbs, coupling, model.shafts[shaft_in.name].seat_markers[coupling], J_eq,
-                           sense_in, progress=say)
-    else:
-        load_in = mbs.AddLoad(LoadTorqueVector(markerNumber=model.shafts[shaft_in.name].seat_markers[coupling],
-                                               loadVector=[0.0, 0.0, sense_in * series[0]]))
-        reader = SpinReader(mbs, model.gears[gin]["node"])
-        ctrl = _EngineAndGovernor(model, load_in, reader, series, sense_in, J_eq)
-        step_updater(mbs).add(ctrl)
-        model.records["engine"] = ctrl
-    out_shaft = next(s for s in train.shafts if any(x.name in train.load.load_seats for x in s.geometry.seats))
-    model.output_gear = next(g.name for g in train.gears if g.shaft == out_shaft.name)
-    sense_out = 1 if op.shaft_speeds[out_shaft.name] > 0 else -1
-    n = len(train.load.load_seats)
-    for seat in train.load.load_seats:
-        mbs.AddLoad(LoadTorqueVector(markerNumber=model.shafts[out_shaft.name].seat_markers[seat],
-                                     loadVector=[0.0, 0.0, -sense_out * op.output_torque / n]))
-
-
-def _polar_inertia(model, shaft):
-    sb = model.shafts[shaft]
-    J = sum(g["polar_inertia"] for name, g in model.gears.items() if model.train.gear(name).shaft == shaft)
-    return J + sb.polar_inertia
