@@ -75,7 +75,7 @@ def main(argv=None) -> int:
     ap.add_argument("--shafts", choices=("rotor", "ffrf", "rigid"), default="rotor",
                     help="shaft model: rotor (the Craig-Bampton shafts as linear rotors in the non-rotating "
                          "frame, docs/rotor_body.md), ffrf (the same shafts as ObjectFFRFreducedOrder bodies, "
-                         "9x slower, the reference) or rigid (default: %(default)s)")
+                         "about 10x slower, the reference) or rigid (default: %(default)s)")
     ap.add_argument("--t-end", type=float, default=0.5,
                     help="simulated time per run [s]; the last 60 %% is the steady window, its length sets the "
                          "spectrum's bin width (0.5 s: 3.3 Hz) (default: %(default)s)")

@@ -42,7 +42,7 @@ class ModelOptions:
     shafts: "rotor" (default: the Craig-Bampton shafts as linear rotors in the
     non-rotating frame, exudyn_model.rotor_body, docs/rotor_body.md) | "ffrf"
     (the same shafts as ObjectFFRFreducedOrder bodies, the reference the rotor is
-    checked against; 9x slower) | "rigid"; tvms: time-varying mesh stiffness (False: its
+    checked against; about 10x slower) | "rigid"; tvms: time-varying mesh stiffness (False: its
     mean); mesh_error: Eq. 5 on/off; bearing_flexibility: bushings (True) or
     ideal supports; bearing_ripple: ball-pass variation of the bearing
     stiffness; engine: "dynamic" (T(t), Eq. 1) or "average" (T0);
