@@ -97,15 +97,16 @@ def test_engine_orders_only_with_dynamic_torque(base, average):
     assert amps["dynamic"] > 20 * amps["average"]
 
 
-def test_time_step_convergence(train):
-    """Halving the step changes the RMS mesh force by < 2 % (pair 1)."""
+@pytest.mark.parametrize("shafts", ["rigid", "rotor"])
+def test_time_step_convergence(train, shafts):
+    """Halving the step changes the RMS mesh force by < 2 % (both pairs; rigid and
+    the default flexible rotor shafts)."""
     rms = []
     for h in (1e-5, 5e-6):
-        r = run(build_train(train, ModelOptions(shafts="rigid", engine="average")),
+        r = run(build_train(train, ModelOptions(shafts=shafts, engine="average")),
                 SolverSettings(t_end=0.02, step=h, output_step=2e-5), progress=False)
-        F = r["mesh:pair1:force"][r.window()]
-        rms.append(np.sqrt(np.mean(F ** 2)))
-    assert abs(rms[1] / rms[0] - 1) < 0.02
+        rms.append([np.sqrt(np.mean(r[f"mesh:{p}:force"][r.window()] ** 2)) for p in ("pair1", "pair2")])
+    np.testing.assert_array_less(np.abs(np.array(rms[1]) / np.array(rms[0]) - 1), 0.02)
 
 
 def test_step_too_large_for_the_mesh_frequency(train):
