@@ -171,14 +171,14 @@ def test_ripple_scales_both_matrices():
         np.testing.assert_allclose(Ct, r * C, rtol=1e-12, atol=0)
 
 
-# ------------------------------------------------- the option in the train (rigid shafts: fast)
-@pytest.fixture(scope="module")
-def tilt_run():
+# ------------------------------------------------- the option in the train (rigid and rotor shafts: fast)
+@pytest.fixture(scope="module", params=["rigid", "rotor"])
+def tilt_run(request):
     from exudyn_model.params import load_train
     from exudyn_model.simulate import SolverSettings, run
     from exudyn_model.train import ModelOptions, build_train
 
-    model = build_train(load_train(), ModelOptions(shafts="rigid", bearing_tilt=True))
+    model = build_train(load_train(), ModelOptions(shafts=request.param, bearing_tilt=True))
     return model, run(model, SolverSettings(t_end=0.1), progress=False)
 
 
