@@ -1,13 +1,17 @@
-"""cases/run_2000rpm.py end to end (rigid shafts, a short run): every figure,
-the summary and the saved results are written and read back."""
+"""cases/run_2000rpm.py end to end (rigid shafts and the default rotor shafts, a
+short run): every figure, the summary and the saved results are written and read back."""
 import json
 
 import numpy as np
+import pytest
 
 from exudyn_model.results import TrainResults
 
-def test_main_case_writes_figures_summary_and_results(tmp_path, load_case):
-    assert load_case("run_2000rpm").main(["--shafts", "rigid", "--t-end", "0.03", "--out", str(tmp_path)]) == 0
+
+@pytest.mark.parametrize("shafts", ["rigid", None])  # None: the default (rotor)
+def test_main_case_writes_figures_summary_and_results(tmp_path, load_case, shafts):
+    args = (["--shafts", shafts] if shafts else []) + ["--t-end", "0.03", "--out", str(tmp_path)]
+    assert load_case("run_2000rpm").main(args) == 0
     for name in ("fig13_mesh_force", "fig14_gear_centres", "fig15a_output_speed_bearings",
                  "fig15b_output_speed_engine", "fig16_support_forces", "fig17_support_force_y"):
         assert (tmp_path / f"{name}.png").stat().st_size > 10_000
@@ -20,7 +24,7 @@ def test_main_case_writes_figures_summary_and_results(tmp_path, load_case):
     assert abs(b["speed_ratio_error"]) < 1e-3
     assert "4.61" in (tmp_path / "summary.md").read_text()
     r = TrainResults.load(tmp_path / "baseline")
-    assert r.completed and r.meta["options"]["shafts"] == "rigid"
+    assert r.completed and r.meta["options"]["shafts"] == (shafts or "rotor")
     assert np.all(np.isfinite(r["mesh:pair1:force"]))
     header = (tmp_path / "baseline" / "signals.csv").read_text().splitlines()[0]
     assert header.startswith("t_s,") and "mesh:pair1:force" in header
