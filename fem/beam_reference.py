@@ -209,3 +209,38 @@ def axial_frequencies(shaft: ShaftGeometry, n_modes: int, *, fixed_z=(), n_eleme
     if not (isinstance(n_modes, (int, np.integer)) and n_modes >= 1):
         raise ValueError(f"n_modes must be an integer >= 1, got {n_modes!r}")
     return _extrapolated(lambda n: _bar_once(shaft, n_modes, "axial", n, fixed_z), n_elements, richardson)
+
+
+def simply_supported_whirl(length: float, material: Material, spin: float, outer_diameter: float,
+                           inner_diameter: float = 0.0, n: int = 1) -> tuple[float, float]:
+    """Exact (backward, forward) whirl frequencies [rad/s] of the n-th bending
+    mode of a simply supported uniform gyroscopic Timoshenko beam spinning at
+    `spin` [rad/s]. u_x, u_y ~ sin(k z), section rotations ~ cos(k z),
+    k = n pi / L, satisfy the supports and decouple every n exactly. Per unit
+    length: mass diag(rho A, rho I), shear kappa G A (u' - theta)^2 (Cowper's
+    kappa), bending EI theta'^2, gyroscopic coupling 2 rho I Omega of the two
+    section rotations (Nelson & McVaugh, J. Eng. Ind. 98 (1976) 593; Genta,
+    *Dynamics of Rotating Systems*, 2005, ch. 4)."""
+    from fem.spin import whirl_modes
+
+    for name, v in (("length", length), ("outer_diameter", outer_diameter)):
+        if not (math.isfinite(v) and v > 0):
+            raise ValueError(f"{name} must be > 0 m, got {v!r}")
+    if not (0 <= inner_diameter < outer_diameter):
+        raise ValueError(f"inner_diameter must be in [0, outer_diameter), got {inner_diameter!r}")
+    if not (isinstance(n, int) and n >= 1):
+        raise ValueError(f"n must be an integer >= 1, got {n!r}")
+    E, G, rho = material.youngs_modulus, material.shear_modulus, material.density
+    A = math.pi / 4 * (outer_diameter**2 - inner_diameter**2)
+    I = math.pi / 64 * (outer_diameter**4 - inner_diameter**4)  # noqa: E741
+    kGA = shear_coefficient(material.poisson_ratio, inner_diameter, outer_diameter) * G * A
+    k = n * math.pi / length
+    # coordinates (u_x, theta_y, u_y, theta_x): u_x' - theta_y and u_y' + theta_x are the shear strains
+    K = np.array([[kGA * k * k, -kGA * k, 0, 0], [-kGA * k, kGA + E * I * k * k, 0, 0],
+                  [0, 0, kGA * k * k, kGA * k], [0, 0, kGA * k, kGA + E * I * k * k]])
+    M = np.diag([rho * A, rho * I, rho * A, rho * I])
+    Gm = np.zeros((4, 4))
+    Gm[3, 1], Gm[1, 3] = 2 * rho * I, -2 * rho * I  # J_t thdd_x + Omega J_p thd_y = 0, J_p = 2 rho I
+    w = whirl_modes(K, M, Gm, spin)[0]
+    return float(w[0]), float(w[1])
+

@@ -137,3 +137,56 @@ def test_rotor_train_equals_ffrf_train():
     assert max(rel["pair1"], rel["pair2"]) < 0.01, rel
     assert max(v for k, v in rel.items() if k.endswith("mean")) < 0.01, rel
     assert max(v for k, v in rel.items() if k.startswith("B") and not k.endswith("mean")) < 0.10, rel
+
+
+def test_spinning_rotor_in_exudyn_whirls_like_a_timoshenko_beam():
+    """A uniform shaft (D 0.1 m, L 1 m) as a rotor body in Exudyn, on stiff isotropic
+    supports at two bearing seats (width w = 25 mm at the ends: span L - w), spinning at
+    6000 rad/s: the first backward / forward whirl of the linearized Exudyn system (M, D,
+    K from ComputeLinearizedSystem: seat coordinates, gyroscopic matrix and its sign as
+    Exudyn sees them). Reference: the exact simply supported gyroscopic Timoshenko beam
+    of the span (fem.beam_reference.simply_supported_whirl), frequencies to 0.5 %
+    (measured -0.18 / +0.10 %). Its split fw - bw needs one correction: the two w/2
+    overhangs beyond the supports turn with the mode's largest slope and add their
+    polar inertia 2 rho I w to the effective 2 rho I int cos^2 = rho I (L - w) of the
+    span, i.e. split x (1 + 2 w / (L - w)) (+5.1 %); to 1 % (measured -0.15 %; without
+    the correction the split is 5 % off, and the reduced full FE model with the same
+    supports gives the same +5.0 %)."""
+    import exudyn as exu
+    from functools import partial
+    from exudyn.itemInterface import MarkerNodePosition, NodePointGround, ObjectConnectorCartesianSpringDamper
+    from fem.beam_reference import simply_supported_whirl
+    from fem.geometry import STEEL, Seat, Segment, ShaftGeometry
+    from fem.pipeline import ReductionSettings, reduce_shaft
+    from fem.spin import whirl_modes
+    from exudyn_model.rotor_body import add_rotor_shaft, rotor_precompute
+
+    d, L, w = 0.1, 1.0, 0.025
+    geom = ShaftGeometry("ss", (Segment(L, d),), (Seat("A", "bearing", w / 2, w), Seat("B", "bearing", L - w / 2, w)))
+    red = reduce_shaft(geom, ReductionSettings(boundary="full", n_eigenmodes=8, element_length=0.05,
+                                               n_circumferential=8),
+                       extra={"rotor": partial(rotor_precompute, density=STEEL.density)}, use_cache=False)
+    spin = 6000.0
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    body = add_rotor_shaft(mbs, red, (0.0, 0.0, 0.0), omega=spin, stiffness_damping=0.0)
+    for s, kz in (("A", 1e9), ("B", 0.0)):
+        p = body.seat_positions[s]
+        g = mbs.AddMarker(MarkerNodePosition(nodeNumber=mbs.AddNode(NodePointGround(referenceCoordinates=list(p)))))
+        mbs.AddObject(ObjectConnectorCartesianSpringDamper(markerNumbers=[g, body.seat_position_markers[s]],
+                                                           stiffness=[1e12, 1e12, kz]))
+    mbs.Assemble()
+    M, K, D = (np.asarray(x, float) for x in mbs.ComputeLinearizedSystem()[:3])
+    assert np.abs(D + D.T).max() < 1e-9 * np.abs(D).max()  # beta = 0: D = Omega G, skew
+    om, shapes = whirl_modes(0.5 * (K + K.T), 0.5 * (M + M.T), D, 1.0)  # D already holds the spin
+    bw, fw = simply_supported_whirl(L - w, STEEL, spin, d)
+    sel = np.flatnonzero(om > 0.3 * bw)[:2]
+    got = om[sel]
+    # the sign of the gyroscopic term: the higher (forward) whirl turns with the spin (counter-
+    # clockwise about +z for Omega > 0): tilts (theta_x, theta_y) ~ (1, -i) for e^{i w t}; backward (1, +i)
+    i0 = mbs.GetNodeODE2Index(body.seat_nodes["A"])
+    ratio = shapes[i0 + 4, sel] / shapes[i0 + 3, sel]
+    np.testing.assert_allclose(ratio, [1j, -1j], atol=1e-3)
+    assert got[0] == pytest.approx(bw, rel=5e-3) and got[1] == pytest.approx(fw, rel=5e-3), (got, bw, fw)
+    split = (fw - bw) * (1 + 2 * w / (L - w))
+    assert (got[1] - got[0]) == pytest.approx(split, rel=0.01), ((got[1] - got[0]) / split - 1)

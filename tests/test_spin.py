@@ -20,7 +20,7 @@ import pytest
 import scipy.sparse as sp
 
 from fem.assembly import assemble, rigid_body_properties
-from fem.beam_reference import shear_coefficient
+from fem.beam_reference import simply_supported_whirl
 from fem.elements import QuadratureRule, hex_gauss, reference_nodes
 from fem.geometry import STEEL, Segment, ShaftGeometry
 from fem.mesh import SolidMesh
@@ -177,30 +177,11 @@ def test_rigid_disk_whirl_split():
     assert w[1] - w[0] == pytest.approx(spin * Jp / Jt, rel=5e-4)
 
 
-def _timoshenko_ss_whirl(length, d_o, d_i, spin, n=1):
-    """Exact whirl frequencies [rad/s] of a simply supported uniform gyroscopic Timoshenko beam:
-    u_x, u_y ~ sin(k z), section rotations theta_y, theta_x ~ cos(k z) (k = n pi / L) satisfy
-    the SS conditions and decouple every n exactly. Per unit length: mass diag(rho A, rho I),
-    shear kappa G A (u' - theta)^2, bending EI theta'^2, gyroscopic 2 rho I Omega coupling
-    theta_x and theta_y (Nelson & McVaugh, J. Eng. Ind. 98 (1976) 593; Genta 2005, ch. 4).
-    Coordinates (u_x, theta_y, u_y, theta_x); returns the two lowest (bending bw, fw)."""
-    E, G, rho = STEEL.youngs_modulus, STEEL.shear_modulus, RHO
-    A, I = math.pi / 4 * (d_o**2 - d_i**2), math.pi / 64 * (d_o**4 - d_i**4)
-    kGA, k = shear_coefficient(STEEL.poisson_ratio, d_i, d_o) * G * A, n * math.pi / length
-    # u_x' - theta_y = (k a - b) cos; u_y' + theta_x = (k c + d) cos (u_y = -theta_x z for a rigid tilt)
-    Kt = np.array([[kGA * k * k, -kGA * k, 0, 0], [-kGA * k, kGA + E * I * k * k, 0, 0],
-                   [0, 0, kGA * k * k, kGA * k], [0, 0, kGA * k, kGA + E * I * k * k]])
-    Mt = np.diag([rho * A, rho * I, rho * A, rho * I])
-    Gt = np.zeros((4, 4))
-    Gt[3, 1], Gt[1, 3] = 2 * rho * I, -2 * rho * I  # J_t thdd_x + Omega J_p thd_y = 0, J_p = 2 rho I
-    return whirl_modes(Kt, Mt, Gt, spin)[0][:2]
-
-
 @pytest.mark.parametrize("length", [0.5, 1.0])
 def test_simply_supported_cylinder_whirl_vs_timoshenko(length):
     """Cylinder D = 0.1 m, L/D = 5 and 10, simply supported (end faces u_x = u_y = 0, u_z free),
     spinning at Omega = its first bending frequency: quadratic eigenproblem (K, Omega G, M) on the
-    first 6 supported modes. Reference: the exact SS Timoshenko solution above. The split
+    first 6 supported modes. Reference: the exact SS Timoshenko solution (fem.beam_reference.simply_supported_whirl). The split
     fw - bw is the gyroscopic quantity; the residual is the beam model's error (shear coefficient,
     section warping), O((D/L)^2): measured +0.49 % (L/D 5) and +0.07 % (L/D 10), unchanged with
     20 modes; on finer meshes +0.54/+0.55 % (L/D 5: n_circ 12 h 25 mm / n_circ 16 h 12.5 mm) and
@@ -217,7 +198,7 @@ def test_simply_supported_cylinder_whirl_vs_timoshenko(length):
     Gr = reduced_gyroscopic(gyroscopic_matrix(mesh, RHO), Phi)
     spin = w0[0]
     w, q = whirl_modes(np.diag(w0**2), np.eye(len(w0)), Gr, spin)
-    bw, fw = _timoshenko_ss_whirl(length, d, 0.0, spin)
+    bw, fw = simply_supported_whirl(length, STEEL, spin, d)
     assert w[0] == pytest.approx(bw, rel=3e-3) and w[1] == pytest.approx(fw, rel=3e-3)
     assert abs((w[1] - w[0]) / (fw - bw) - 1) < 0.25 * (d / length) ** 2
     mid = np.flatnonzero(np.abs(z - length / 2) < 1e-9)
@@ -248,3 +229,21 @@ def test_chunking_does_not_change_the_result(tube_mesh):
     a = circumferential_matrix(tube_mesh, RHO)
     b = circumferential_matrix(tube_mesh, RHO, chunk_size=7)
     assert abs(a - b).max() < 1e-14 * abs(a).max()
+
+
+def test_simply_supported_whirl_reference_limits():
+    """fem.beam_reference.simply_supported_whirl at its limits: no spin, a slender
+    beam (L/D = 100) gives the Euler-Bernoulli closed form (pi/L)^2 sqrt(EI / rho A)
+    (Rao 2007, ch. 11; shear and rotary inertia ~ (D/L)^2: < 0.1 %) for bw = fw;
+    with spin they split around it (bw < f(0) < fw)."""
+    L, d = 2.0, 0.02
+    bw, fw = simply_supported_whirl(L, STEEL, 0.0, d)
+    A, I = math.pi * d**2 / 4, math.pi * d**4 / 64
+    eb = (math.pi / L) ** 2 * math.sqrt(STEEL.youngs_modulus * I / (RHO * A))
+    assert bw == pytest.approx(fw, rel=1e-12) and bw == pytest.approx(eb, rel=1e-3)
+    bw2, fw2 = simply_supported_whirl(L, STEEL, 5 * eb, d)
+    assert bw2 < bw < fw2
+    for bad in ({"length": 0.0}, {"outer_diameter": -1.0}, {"inner_diameter": 0.03}, {"n": 0}):
+        kw = dict(length=L, material=STEEL, spin=1.0, outer_diameter=d) | bad
+        with pytest.raises(ValueError):
+            simply_supported_whirl(**kw)
