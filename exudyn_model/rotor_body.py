@@ -5,10 +5,12 @@ An axisymmetric shaft spinning about its axis has, in the non-rotating
 about its axis leaves its elastic and kinetic energy unchanged, so the
 linear equations of a reduced model written in inertial coordinates are
 
-    M s'' + (beta K + Omega G) s' + K s = f                         (1)
+    M s'' + (beta K + Omega G) s' + (K - beta Omega K J) s = f      (1)
 
 with the spin Omega = theta_z' of the shaft entering only through the
-gyroscopic matrix G (the Eulerian / stationary-frame rotor formulation;
+gyroscopic matrix G and the rotating-damping term of the body-frame damping
+beta K (J: the generator of a rotation about the axis, :func:`rotor_precompute`)
+(the Eulerian / stationary-frame rotor formulation;
 Geradin & Kill, Eng. Comput. 1 (1984) 52; Genta, *Dynamics of Rotating
 Systems*, 2005, ch. 4; ANSYS and ROSS use it for axisymmetric rotors). The
 large spin angle is a coordinate like any other: the stiffness depends on
@@ -25,20 +27,19 @@ an exact linear change of coordinates of its free basis [rigid modes, Psi]
 the spin theta_z), the shaft one ``ObjectGenericODE2`` on those nodes and a
 modal ``NodeGenericODE2`` with constant M, D, K: no user function and no
 floating frame, so the per-step cost is a few small dense products instead
-of the FFRF object's inertia terms (docs/performance.md, section 0).
+of the FFRF object's inertia terms (docs/rotor_body.md, docs/performance.md).
 
 What is approximated, against the FFRF body: (a) the shaft is taken as
 axisymmetric (the mesh has n_circumferential-fold symmetry; its reduced
 matrices are invariant under a rotation of the 1-harmonic (bending) pairs);
 (b) the gyroscopic matrix uses the shaft's steady spin Omega_0 instead of
 the actual one (speed fluctuation < 5 % of a term that is itself small: the
-shaft's own polar inertia, the gears are exact rigid bodies); (c) the
-rotating-damping (circulatory) term beta Omega K J of the body-frame damping
-is left out (it changes the shaft modes' damping ratios by about
-Omega / omega, <= 4 % here); (d) spin softening / centrifugal terms
-(order (Omega / omega)^2 < 1 %) are left out, as in the FFRF body's linear
-elastic part. tests/test_rotor_body.py measures the whole against the FFRF
-model.
+shaft's own polar inertia, the gears are exact rigid bodies), likewise in
+the rotating-damping term; (c) spin softening and centrifugal prestress
+(order (Omega / omega)^2, ~1 % in a few output-shaft modes) are left out; the
+FFRF body has the spin softening, not the prestress. tests/test_rotor_body.py
+measures the whole against the FFRF model and against the gyroscopic
+Timoshenko beam.
 """
 from __future__ import annotations
 
@@ -162,7 +163,6 @@ def add_rotor_shaft(mbs, reduced: ReducedShaft, origin, *, omega: float = 0.0, s
     stiffness_damping: beta [s] of D = beta K (the FFRF body's
     stiffness-proportional damping); gravity: [m/s^2] (global vector).
     """
-    import exudyn as exu  # noqa: F401
     from exudyn.itemInterface import (MarkerNodePosition, MarkerNodeRigid, NodeGenericODE2, NodeRigidBodyRxyz,
                                       ObjectGenericODE2, VNodeRigidBodyRxyz, VObjectGenericODE2)
     from exudyn_model.bodies import ShaftBody
