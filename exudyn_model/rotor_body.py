@@ -153,13 +153,14 @@ def rotor_precompute(mesh, K, M, cb, *, density: float) -> dict[str, np.ndarray]
 
 
 def add_rotor_shaft(mbs, reduced: ReducedShaft, origin, *, omega: float = 0.0, stiffness_scale: float = 1.0,
-                    stiffness_damping: float = 3e-6, gravity=(0.0, 0.0, 0.0), spin_speed: float | None = None):
+                    stiffness_damping: float = 3e-6, gravity=(0.0, 0.0, 0.0)):
     """Add one shaft as the rotor of Eq. (1) to `mbs`; returns a
     :class:`exudyn_model.bodies.ShaftBody` (kind "rotor") whose seat markers
     are node markers of the seat nodes (``seat_nodes``).
 
     origin: global position of the shaft's local origin [m]; omega: initial
-    spin [rad/s]; spin_speed: Omega_0 of the gyroscopic term (default omega);
+    spin [rad/s], also the steady spin Omega_0 of the gyroscopic and
+    rotating-damping terms;
     stiffness_damping: beta [s] of D = beta K (the FFRF body's
     stiffness-proportional damping); gravity: [m/s^2] (global vector).
     """
@@ -171,14 +172,16 @@ def add_rotor_shaft(mbs, reduced: ReducedShaft, origin, *, omega: float = 0.0, s
         raise ValueError(f"stiffness_damping must be >= 0 s, got {stiffness_damping!r}")
     geom, cb = reduced.geometry, reduced.model
     origin = np.asarray(origin, float)
-    ex = reduced.extra.get("rotor", {})
-    mats = rotor_matrices(cb, ex.get("gyroscopic_free"), stiffness_scale, ex.get("rotation_generator_free"))
+    ex = reduced.extra.get("rotor")
+    if ex is None:
+        raise ValueError("reduced shaft lacks the 'rotor' precomputations: call reduce_shaft(..., extra={'rotor': "
+                         "partial(rotor_precompute, density=...)}) (exudyn_model.shafts.reduce_train_shaft(..., "
+                         "with_rotor=True))")
+    mats = rotor_matrices(cb, ex["gyroscopic_free"], stiffness_scale, ex["rotation_generator_free"])
     M, K = mats["mass"], mats["stiffness"]
-    W = spin_speed if spin_speed is not None else omega
-    D = stiffness_damping * K + (W * mats["gyroscopic"] if "gyroscopic" in mats else 0.0)
-    if "rotation_generator" in mats:
-        # body-frame damping beta K (s'_body) seen in the non-rotating frame: beta K (s' - Omega J s)
-        K = K - stiffness_damping * W * (K @ mats["rotation_generator"])
+    D = stiffness_damping * K + omega * mats["gyroscopic"]
+    # body-frame damping beta K (s'_body) seen in the non-rotating frame: beta K (s' - Omega J s)
+    K = K - stiffness_damping * omega * (K @ mats["rotation_generator"])
     names = list(cb.interface_names)
     body = ShaftBody(name=geom.name, kind="rotor", body=-1, frame_node=-1, modal_node=None, mass=cb.mass,
                      polar_inertia=float(cb.inertia[2, 2]))

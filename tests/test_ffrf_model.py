@@ -103,7 +103,7 @@ def test_gear_seat_static_deflection_equals_full_fe(static_train):
 
 # ---------------------------------------------------------------- flexible versus rigid shafts
 @pytest.mark.parametrize("flexible", ["ffrf", "rotor"])
-def test_stiff_ffrf_train_equals_rigid_train(flexible):
+def test_stiff_flexible_train_equals_rigid_train(flexible):
     """Shaft stiffness x 1e4: the flexible train (FFRF or rotor) reproduces the
     rigid-shaft train (same gears, bearings, loads, interfaces) within 0.5 % in
     mean and RMS mesh force and mean bearing forces (a 20 ms run from the static

@@ -79,30 +79,33 @@ def test_no_elastic_force_for_rigid_motion_at_any_spin_angle(output_shaft):
     assert np.max(np.abs(m["stiffness"] @ s)) > 10.0
 
 
-def test_needs_all_six_masters_at_every_seat():
+def test_needs_all_six_masters_at_every_seat_and_the_rotor_arrays(output_shaft):
     red = reduce_train_shaft(load_train(), "output", with_ffrf=False)
     with pytest.raises(ValueError, match="boundary = 'full'"):
         seat_coordinates(red.model)
+    import exudyn as exu
+    from exudyn_model.rotor_body import add_rotor_shaft
+
+    bare = dataclasses.replace(output_shaft, extra={})
+    with pytest.raises(ValueError, match="'rotor' precomputations"):
+        add_rotor_shaft(exu.SystemContainer().AddSystem(), bare, (0.0, 0.0, 0.0))
 
 
-def test_gyroscopic_matrix_in_seat_coordinates_is_skew_and_spin_free(output_shaft):
-    """Reference: the gyroscopic matrix is skew (fem.spin) and, in seat
-    coordinates, has the shaft's polar inertia J_p on the rigid tilt pair:
-    Phi_tilt^T G Phi_tilt = +-J_p (a rigid spinning body, Genta 2005, ch. 4)."""
+def test_gyroscopic_matrix_in_seat_coordinates_has_the_polar_inertia_on_the_tilts(output_shaft):
+    """Reference: a rigid spinning body, Phi_x^T G Phi_y = +J_p (Euler; Genta 2005, ch. 4),
+    here through the change to seat coordinates and the projection off the rigid spin
+    (fem.spin checks G itself)."""
     cb = output_shaft.model
     m = rotor_matrices(cb, output_shaft.extra["rotor"]["gyroscopic_free"])
     G = m["gyroscopic"]
-    np.testing.assert_allclose(G, -G.T, atol=1e-12 * np.abs(G).max())
     n_seats = len(cb.interface_names)
-    e = spin_vector(n_seats, cb.n_eigen)
-    assert np.max(np.abs(G @ e)) < 1e-9 * np.abs(G).max()
     z_c = np.array(cb.interface_centers)[:, 2]
     tx, ty = np.zeros(len(G)), np.zeros(len(G))
     for j in range(n_seats):  # rigid tilts about the origin: u = theta x x
         tx[6 * j + 1], tx[6 * j + 3] = -z_c[j], 1.0
         ty[6 * j + 0], ty[6 * j + 4] = z_c[j], 1.0
     Jp = cb.inertia[2, 2]
-    assert abs(tx @ G @ ty) == pytest.approx(Jp, rel=1e-3)
+    assert tx @ G @ ty == pytest.approx(Jp, rel=1e-3)  # + : J_t thdd_x + Omega J_p thd_y = M_x
 
 
 def test_rotor_train_equals_ffrf_train():
