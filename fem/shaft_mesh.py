@@ -162,8 +162,8 @@ def mesh_shaft(shaft: ShaftGeometry, *, element_type: str = "hex20", n_circ: int
                core_ratio: float = CORE_RATIO) -> SolidMesh:
     """Conforming hex8/hex20 mesh of ``shaft`` (axis = z, x = y = 0).
 
-    n_circ: elements around the circumference (multiple of 4; default 16 for
-      hex20, 32 for hex8).
+    n_circ: elements around the circumference (multiple of 4, >= 8; default 12
+      for hex20, 24 for hex8: ``MESH_DEFAULTS``).
     element_length: maximum axial element size [m] (default 25 mm hex20,
       12.5 mm hex8); every interval between key planes is divided evenly.
     ring_size: maximum radial element size [m] of the rings and the

@@ -1,4 +1,4 @@
-"""What every program reads the same way: the train file and its engine speed."""
+"""What every program reads the same way: the train file, its engine speed, --quiet and the progress display."""
 from __future__ import annotations
 
 import argparse
@@ -6,6 +6,7 @@ import sys
 
 from exudyn_model.config.params import TrainParams
 from exudyn_model.config.parts import load_checked
+from exudyn_model.mbs.progress import Reporter
 
 
 def add_train_arguments(ap: argparse.ArgumentParser) -> None:
@@ -31,3 +32,16 @@ def warn_implausible(train: TrainParams) -> None:
     """One warning line per value that allow_implausible let through."""
     for note in train.implausible:
         print(f"warning: {note}", file=sys.stderr)
+
+
+def add_progress_arguments(ap: argparse.ArgumentParser) -> None:
+    """--quiet."""
+    ap.add_argument("--quiet", action="store_true",
+                    help="print errors and warnings only: no progress and no messages (without it: a bar per phase "
+                         "on a terminal, one line per 10 %% of each run in a log)")
+
+
+def reporter(a: argparse.Namespace) -> Reporter:
+    """The progress display of a program (exudyn_model.mbs.progress): quiet with --quiet, else bars on a
+    terminal and sparse lines when stdout is a file or a pipe."""
+    return Reporter("quiet" if a.quiet else "auto")

@@ -10,7 +10,8 @@ from __future__ import annotations
 import argparse
 import time
 
-from exudyn_model.cli.common import add_train_arguments, fail, load_train_arguments, warn_implausible
+from exudyn_model.cli.common import (add_progress_arguments, add_train_arguments, fail, load_train_arguments, reporter,
+                                     warn_implausible)
 from exudyn_model.config import parts as tp
 from exudyn_model.config.operating_point import operating_point
 from exudyn_model.config.params import ConfigError
@@ -24,9 +25,11 @@ from exudyn_model.report.gear_figures import write_gear_figures
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     add_train_arguments(ap)
+    add_progress_arguments(ap)
     ap.add_argument("--out", default="results/excitations", help="output folder (default: %(default)s)")
     ap.add_argument("--bearing", default="B4", help="bearing for the Fig. 10 equivalent (default: %(default)s)")
     a = ap.parse_args(argv)
+    say = reporter(a).say
     import numpy as np
 
     try:  # the whole train file, as every case script
@@ -44,15 +47,15 @@ def main(argv=None) -> int:
     t0 = time.perf_counter()
     written = []
     written += write_engine_figures(engine, default_indicator(), out)
-    print(f"engine figures ({time.perf_counter() - t0:.1f} s)", flush=True)
+    say(f"engine figures ({time.perf_counter() - t0:.1f} s)")
     written += write_gear_figures(pairs, out, pinion_speed=engine.speed)
-    print(f"gear figures ({time.perf_counter() - t0:.1f} s)", flush=True)
+    say(f"gear figures ({time.perf_counter() - t0:.1f} s)")
     op = operating_point(train)
     load = np.hypot(*op.bearing_loads[a.bearing])
     shaft = train.bearing(a.bearing).shaft
     written += write_bearing_figures(bearing, out, shaft_speed=abs(op.shaft_speeds[shaft]), radial_load=float(load))
-    print(f"bearing figures ({time.perf_counter() - t0:.1f} s; {a.bearing} at its mean load {load / 1e3:.2f} kN)")
+    say(f"bearing figures ({time.perf_counter() - t0:.1f} s; {a.bearing} at its mean load {load / 1e3:.2f} kN)")
     for p in written:
-        print(f"  {p}")
+        say(f"  {p}")
     return 0
 

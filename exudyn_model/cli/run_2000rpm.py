@@ -21,7 +21,8 @@ import argparse
 import json
 import sys
 
-from exudyn_model.cli.common import add_train_arguments, fail, load_train_arguments, warn_implausible
+from exudyn_model.cli.common import (add_progress_arguments, add_train_arguments, fail, load_train_arguments, reporter,
+                                     warn_implausible)
 from exudyn_model.config.files import write_text_atomic
 from exudyn_model.config.params import ConfigError
 from exudyn_model.config.parts import check_crankshaft_matches_engine
@@ -56,7 +57,7 @@ def _backlash(text, train):
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     add_train_arguments(ap)
-    ap.add_argument("--quiet", action="store_true", help="print errors only (no progress)")
+    add_progress_arguments(ap)
     ap.add_argument("--out", default="results/run_2000rpm", help="output folder (default: %(default)s)")
     ap.add_argument("--shafts", choices=("rotor", "ffrf", "rigid"), default="rotor",
                     help="shaft model: rotor (the Craig-Bampton shafts as linear rotors in the non-rotating "
@@ -98,7 +99,8 @@ def main(argv=None) -> int:
     ap.add_argument("--crankshaft", choices=("rigid", "ffrf"), default="rigid",
                     help="crankshaft of the multibody engine (default: %(default)s)")
     a = ap.parse_args(argv)
-    say = (lambda m: None) if a.quiet else (lambda m: print(m, flush=True))
+    rep = reporter(a)
+    say = rep.say
     try:
         try:
             names = check_variants(a.variants.split(","))
@@ -123,7 +125,7 @@ def main(argv=None) -> int:
         return fail(e)
     warn_implausible(train)
     try:
-        runs = run_variants(train, options, settings, names, out, say=say, progress=not a.quiet)
+        runs = run_variants(train, options, settings, names, out, say=say, progress=rep)
     except (ConfigError, ValueError, RuntimeError, OSError) as e:
         return fail(e)
     if not runs.completed:

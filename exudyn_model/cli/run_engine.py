@@ -21,13 +21,15 @@ import math
 from pathlib import Path
 import time
 
-from exudyn_model.cli.common import add_train_arguments, fail, load_train_arguments, warn_implausible
+from exudyn_model.cli.common import (add_progress_arguments, add_train_arguments, fail, load_train_arguments, reporter,
+                                     warn_implausible)
 from exudyn_model.config.params import ConfigError
 from exudyn_model.config.parts import check_crankshaft_matches_engine, flywheel_params
 from exudyn_model.config.run_limits import check_crank_element_size, check_engine_run, check_option, check_out_dir
 from exudyn_model.engine.crankshaft import CrankshaftReductionSettings, reduce_crankshaft
 from exudyn_model.engine.results import save_results
 from exudyn_model.engine.system import EngineMbsOptions, build_engine, engine_from_train, simulate_engine
+from exudyn_model.mbs.progress import callback_phase
 from exudyn_model.mbs.solve import SolverSettings
 from exudyn_model.physics.engine import engine_torque
 from exudyn_model.physics.engine_loads import crankpin_loads
@@ -99,21 +101,29 @@ def _figures(res, engine, indicator, summ, out: Path, sample_dt: float) -> list[
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     add_train_arguments(ap)
+    add_progress_arguments(ap)
     ap.add_argument("--out", default="results/run_engine", help="output folder (default: %(default)s)")
-    ap.add_argument("--crankshaft", choices=("ffrf", "rigid"), default="ffrf", help="default: %(default)s")
-    ap.add_argument("--drive", choices=("flywheel", "prescribed"), default="flywheel", help="default: %(default)s")
+    ap.add_argument("--crankshaft", choices=("rigid", "ffrf"), default="rigid",
+                    help="crankshaft: rigid, or ffrf (the gmsh-meshed Craig-Bampton crankshaft, reduced once and "
+                         "cached; docs/crankshaft.md); the same default as powertrain run (default: %(default)s)")
+    ap.add_argument("--drive", choices=("flywheel", "prescribed"), default="flywheel",
+                    help="flywheel: the train file's flywheel with a speed-dependent load holding the speed; "
+                         "prescribed: the crank turns at the constant engine speed (default: %(default)s)")
     ap.add_argument("--cycles", type=int, default=3,
                     help="720 deg cycles to simulate, at most 1,000,000 steps in all (default: %(default)s)")
     ap.add_argument("--step", type=float, default=1e-5,
                     help="time step [s], at most 1 deg crank angle (default: %(default)s)")
     ap.add_argument("--sample", type=float, default=1e-3,
-                    help="coarse output sampling [s], from --step to 1/16 cycle (paper: 1 ms)")
+                    help="coarse output sampling [s], from --step to 1/16 cycle (default: %(default)s, the paper's "
+                         "1 ms)")
     ap.add_argument("--element-size", type=float, default=None,
                     help="crankshaft FE element size [m], 0.016 to crankpin diameter / 2 (default: 0.032)")
     ap.add_argument("--eigenmodes", type=int, default=None,
                     help="fixed-interface eigenmodes of the crankshaft, 1 to 200 (default: 8)")
-    ap.add_argument("--no-figures", action="store_true")
+    ap.add_argument("--no-figures", action="store_true",
+                    help="write the results (NPZ, CSV, JSON) without the PNG figures")
     a = ap.parse_args(argv)
+    rep = reporter(a)
     import dataclasses
 
     import exudyn as exu
@@ -141,9 +151,10 @@ def main(argv=None) -> int:
             st = dataclasses.replace(st, element_size=a.element_size)
         if a.eigenmodes is not None:
             st = dataclasses.replace(st, n_eigenmodes=a.eigenmodes)
-        print(f"crankshaft: Craig-Bampton model ({st})", flush=True)
-        reduced = reduce_crankshaft(geometry, st, progress=lambda m: print("  " + m, flush=True))
-        print(f"  {reduced.model.n_modes} modes, {'from the cache' if reduced.from_cache else 'computed'}", flush=True)
+        rep.say(f"crankshaft: Craig-Bampton model ({st})")
+        with callback_phase(rep.child("  "), "crankshaft reduction") as say:
+            reduced = reduce_crankshaft(geometry, st, progress=say)
+        rep.say(f"  {reduced.model.n_modes} modes, {'from the cache' if reduced.from_cache else 'computed'}")
     period = 4 * math.pi / engine.speed
     settings = SolverSettings(t_end=a.cycles * period, step=a.step, output_step=a.step)
     SC = exu.SystemContainer()
@@ -151,22 +162,22 @@ def main(argv=None) -> int:
     fw = {"flywheel_inertia": J_f, "flywheel_mass": m_f} if J_f > 0 else {}
     system = build_engine(mbs, engine, indicator, geometry,
                           EngineMbsOptions(crankshaft=a.crankshaft, drive=a.drive, **fw), reduced=reduced)
-    print(f"engine: {a.crankshaft} crankshaft, drive {a.drive}, {a.cycles} cycles = {settings.t_end:.4f} s, "
-          f"h = {a.step:g} s", flush=True)
-    res = simulate_engine(system, settings, progress=True)
-    print(f"  {'done' if res.completed else 'STOPPED: ' + res.message}: wall {res.meta['wall']:.1f} s, "
-          f"{res.meta['steps_per_second']:.0f} steps/s", flush=True)
+    rep.say(f"engine: {a.crankshaft} crankshaft, drive {a.drive}, {a.cycles} cycles = {settings.t_end:.4f} s, "
+            f"h = {a.step:g} s")
+    res = simulate_engine(system, settings, progress=rep)
+    rep.say(f"  {'done' if res.completed else 'STOPPED: ' + res.message}: wall {res.meta['wall']:.1f} s, "
+            f"{res.meta['steps_per_second']:.0f} steps/s")
     summ = save_results(res, out, engine, indicator, sample_dt=a.sample)
     if not a.no_figures and res.t.size > 10:
         summ["figures"] = _figures(res, engine, indicator, summ, out, a.sample)
     summ["total_wall"] = time.perf_counter() - t_start
     (out / "engine_summary.json").write_text(json.dumps(summ, indent=2, default=float), encoding="utf-8")
-    print(f"mean speed {summ['mean_speed_rpm']:.2f} r/min (fluctuation {summ['speed_fluctuation_rpm']:.2f} r/min), "
-          f"mean torque {summ['mean_torque']:.1f} N m (indicated {summ['mean_torque_indicated']:.1f}), "
-          f"torque {summ['torque_min']:.0f} .. {summ['torque_max']:.0f} N m")
-    print("orders: " + ", ".join(f"{o:.1f}: {v:.0f} N m" for o, v in summ["torque_orders"][:4]))
-    print(f"crankpin load max [kN]: {[round(v / 1e3, 1) for v in summ['pin_load_max']]}; "
-          f"main bearings mean [kN]: {[round(v / 1e3, 1) for v in summ['bearing_force_mean']]}")
-    print(f"written to {out}/")
+    rep.say(f"mean speed {summ['mean_speed_rpm']:.2f} r/min (fluctuation {summ['speed_fluctuation_rpm']:.2f} r/min), "
+            f"mean torque {summ['mean_torque']:.1f} N m (indicated {summ['mean_torque_indicated']:.1f}), "
+            f"torque {summ['torque_min']:.0f} .. {summ['torque_max']:.0f} N m")
+    rep.say("orders: " + ", ".join(f"{o:.1f}: {v:.0f} N m" for o, v in summ["torque_orders"][:4]))
+    rep.say(f"crankpin load max [kN]: {[round(v / 1e3, 1) for v in summ['pin_load_max']]}; "
+            f"main bearings mean [kN]: {[round(v / 1e3, 1) for v in summ['bearing_force_mean']]}")
+    rep.say(f"written to {out}/")
     return 0 if res.completed else 1
 

@@ -15,7 +15,8 @@ import platform
 import sys
 import time
 
-from exudyn_model.cli.common import add_train_arguments, fail, load_train_arguments, warn_implausible
+from exudyn_model.cli.common import (add_progress_arguments, add_train_arguments, fail, load_train_arguments, reporter,
+                                     warn_implausible)
 from exudyn_model.config.files import write_text_atomic
 from exudyn_model.config.params import ConfigError
 from exudyn_model.config.run_limits import check_out_dir, check_train_run
@@ -29,7 +30,7 @@ from exudyn_model.system.steady_case import VARIANTS, run_variants
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     add_train_arguments(ap)
-    ap.add_argument("--quiet", action="store_true", help="print errors only (no progress)")
+    add_progress_arguments(ap)
     ap.add_argument("--out", default="results/validate_paper", help="output folder (default: %(default)s)")
     ap.add_argument("--shafts", choices=("rotor", "ffrf", "rigid"), default="rotor",
                     help="shaft model (default: %(default)s)")
@@ -37,7 +38,8 @@ def main(argv=None) -> int:
                     help="simulated time per run [s]; the last 60 %% is evaluated; at least 10 periods of the "
                          "slowest mesh, at most 1,000,000 steps of 1e-5 s (default: %(default)s)")
     a = ap.parse_args(argv)
-    say = (lambda m: None) if a.quiet else (lambda m: print(m, flush=True))
+    rep = reporter(a)
+    say = rep.say
     try:
         train = load_train_arguments(a)
         check_train_run(train, a.t_end, SolverSettings.step, step_is_option=False)
@@ -50,7 +52,7 @@ def main(argv=None) -> int:
     warn_implausible(train)
     cpu0, load0 = time.process_time(), os.getloadavg()
     try:
-        runs = run_variants(train, options, settings, list(VARIANTS), out, say=say, progress=not a.quiet)
+        runs = run_variants(train, options, settings, list(VARIANTS), out, say=say, progress=rep)
     except (ConfigError, ValueError, RuntimeError, OSError) as e:
         return fail(e)
     if not runs.completed:

@@ -42,6 +42,7 @@ from exudyn_model.engine.crankshaft import CrankshaftReductionSettings, reduce_c
 from exudyn_model.engine.system import EngineMbsOptions, build_engine, engine_from_train, simulate_engine
 from exudyn_model.config.params import load_train
 from exudyn_model.config.parts import flywheel_params
+from exudyn_model.mbs.progress import Reporter, callback_phase
 from exudyn_model.mbs.solve import SolverSettings
 from exudyn_model.physics.engine_orders import fourier_eval
 
@@ -165,16 +166,17 @@ def run_engine_alone(train=None, crankshaft: str = "rigid", settings: TwoStageSe
                           EngineMbsOptions(crankshaft=crankshaft, drive=settings.drive, gravity=bool(gravity), **fw),
                           reduced=reduced)
     res = simulate_engine(system, SolverSettings(t_end=t_end, step=settings.step, output_step=settings.step),
-                          progress=progress is not None)
+                          progress=progress if isinstance(progress, Reporter) else progress is not None)
     if not res.completed:
         raise RuntimeError(f"two-stage engine run failed: {res.message}")
     return res
 
 
 def reduced_crankshaft(geometry, progress=None):
-    """The default cached Craig-Bampton crankshaft (crankshaft_reduction)."""
-
-    return reduce_crankshaft(geometry, CrankshaftReductionSettings(), progress=progress)
+    """The default cached Craig-Bampton crankshaft (crankshaft_reduction); a ``mbs.progress.Reporter`` as
+    `progress` shows the reduction as one phase."""
+    with callback_phase(progress, "crankshaft reduction") as say:
+        return reduce_crankshaft(geometry, CrankshaftReductionSettings(), progress=say)
 
 
 def series_from_results(results, n_orders: int, crankshaft: str = "rigid", drive: str = "prescribed"):

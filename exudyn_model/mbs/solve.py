@@ -14,7 +14,6 @@ from __future__ import annotations
 from contextlib import contextmanager
 from dataclasses import dataclass
 import signal
-import sys
 import threading
 import time
 
@@ -22,6 +21,7 @@ import exudyn as exu
 import exudyn.solver as es
 import numpy as np
 
+from exudyn_model.mbs.progress import Reporter, as_reporter
 from exudyn_model.mbs.stepping import step_updater
 
 
@@ -113,33 +113,40 @@ def quiet_allocation_check():
 
 
 class Progress:
-    """A per-step tracker of the simulated time; prints progress with an ETA every `every`
-    seconds of wall time to `stream` (None: silent)."""
+    """A per-step tracker of the simulated time (``t_sim`` [s], what a stopped run reached); feeds the phase
+    `label` of `reporter` (exudyn_model.mbs.progress: a bar, or a line per 10 %; None: silent) at most every
+    `every` seconds of wall time. The phase opens at the first step and closes in :meth:`finish`."""
 
-    def __init__(self, t_end, stream=None, every=2.0):
-        self.t_end, self.stream, self.every = t_end, stream, every
-        self.t0 = time.perf_counter()
-        self.last = self.t0
+    def __init__(self, t_end, reporter: Reporter | None = None, label: str = "time integration", every: float = 0.2):
+        self.t_end, self.reporter, self.label, self.every = t_end, reporter, label, every
+        self.last = time.perf_counter()
         self.t_sim = 0.0
+        self.phase = None
 
     def __call__(self, mbs, t_end, h):
         self.t_sim = t_end
-        if self.stream is None:
+        if self.reporter is None:
             return
         now = time.perf_counter()
-        if now - self.last >= self.every:
+        if now - self.last >= self.every or self.phase is None:
             self.last = now
-            wall = now - self.t0
-            frac = t_end / self.t_end
-            eta = wall * (1 - frac) / max(frac, 1e-12)
-            print(f"  t = {t_end:.4f} / {self.t_end:g} s ({100 * frac:5.1f} %), wall {wall:6.1f} s, "
-                  f"ETA {eta:6.1f} s", file=self.stream, flush=True)
+            if self.phase is None:
+                self.phase = self.reporter.phase(self.label, total=self.t_end, unit="s", overall=True)
+            self.phase.update(t_end)
+
+    def finish(self) -> None:
+        """Show the time reached and close the phase (solve_dynamic calls it when the integration ends)."""
+        if self.phase is not None:
+            self.phase.update(self.t_sim)
+            self.phase.close()
 
 
-def track(mbs, settings: SolverSettings, progress: bool = True, stream=None) -> Progress:
-    """Register a :class:`Progress` tracker on the system's step updater, printing to `stream`
-    (default: the sys.stdout of the call, not of the import) if `progress`."""
-    tracker = Progress(settings.t_end, (stream or sys.stdout) if progress else None)
+def track(mbs, settings: SolverSettings, progress=True, stream=None) -> Progress:
+    """Register a :class:`Progress` tracker on the system's step updater. progress: a
+    ``mbs.progress.Reporter``, or True (a new one on `stream`, default the sys.stdout of the call: bars on a
+    terminal, sparse lines elsewhere) or False (silent)."""
+    reporter = as_reporter(progress, stream=stream) if progress is not False and progress is not None else None
+    tracker = Progress(settings.t_end, reporter if reporter is not None and reporter.mode != "quiet" else None)
     step_updater(mbs).add(tracker)
     return tracker
 
@@ -197,6 +204,7 @@ def solve_dynamic(mbs, settings: SolverSettings, tracker: Progress) -> SolveOutc
     except Exception as e:  # Exudyn raises on divergence (Newton failure, NaN)
         ok, message = False, f"the solver stopped: {e}"
     wall = time.perf_counter() - t0
+    tracker.finish()
     stopped_at = settings.t_end if ok else tracker.t_sim
     if not ok:
         message += f" at t = {stopped_at:.6g} s; results up to the last converged step are kept"

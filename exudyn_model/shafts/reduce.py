@@ -12,6 +12,7 @@ from functools import partial
 from typing import Callable
 
 from exudyn_model.config.params import TrainParams
+from exudyn_model.mbs.progress import callback_phase
 from exudyn_model.shafts.ffrf import ffrf_precompute
 from exudyn_model.shafts.rotor import rotor_precompute
 from fem.pipeline import ReducedShaft, ReductionSettings, reduce_shaft
@@ -26,11 +27,14 @@ def reduce_train_shaft(train: TrainParams, name: str, *, with_ffrf: bool = True,
                        progress: Callable[[str], None] | None = None, **overrides) -> ReducedShaft:
     """Mesh, assemble and reduce shaft `name` of `train` (cached). with_ffrf:
     store Exudyn's FFRF precomputations; with_rotor: store the gyroscopic
-    matrix of the stationary-frame rotor (exudyn_model.shafts.rotor)."""
+    matrix of the stationary-frame rotor (exudyn_model.shafts.rotor). progress: a one-string callback, or a
+    ``mbs.progress.Reporter`` (a phase with the elapsed time while the shaft is meshed and reduced)."""
     extra = {}
     if with_ffrf:
         extra["ffrf"] = ffrf_precompute
     if with_rotor:
         extra["rotor"] = partial(rotor_precompute, density=train.shaft(name).geometry.material.density)
-    return reduce_shaft(train.shaft(name).geometry, reduction_settings(train, **overrides), extra=extra,
-                        progress=progress)
+    # a Reporter (mbs.progress) shows the reduction as one phase, from its first message (a cache hit shows nothing)
+    with callback_phase(progress, f"{name}: shaft reduction") as say:
+        return reduce_shaft(train.shaft(name).geometry, reduction_settings(train, **overrides), extra=extra,
+                            progress=say)

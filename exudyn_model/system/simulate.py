@@ -15,6 +15,7 @@ import numpy as np
 
 from exudyn_model.config.run_limits import STEPS_PER_MESH_PERIOD
 from exudyn_model.gears.mesh import linear_for_static
+from exudyn_model.mbs.progress import as_reporter
 from exudyn_model.mbs.solve import SolverSettings, exudyn_settings, newton_statistics, solve_dynamic, track
 from exudyn_model.mbs.stepping import step_updater
 from exudyn_model.system.results import collect_results
@@ -97,13 +98,17 @@ def run(model, settings: SolverSettings = SolverSettings(), progress: bool = Tru
     """Assemble and solve `model` (from the static preload unless
     ``preload=False``: then from the unloaded initial state, the torques applied
     suddenly at t = 0, input-spin lock released); returns
-    :class:`exudyn_model.system.results.TrainResults`."""
+    :class:`exudyn_model.system.results.TrainResults`. progress: a ``mbs.progress.Reporter`` (a phase for the
+    static preload and one for the time integration) or True (bars on a terminal, sparse lines elsewhere) /
+    False (silent)."""
     check_step(model, settings)
     mbs = model.mbs
-    tracker = track(mbs, settings, progress)
+    reporter = as_reporter(progress)  # progress: a mbs.progress.Reporter, or True / False
+    tracker = track(mbs, settings, reporter)
     mbs.Assemble()
     if preload:
-        static_preload(model, settings)
+        with reporter.phase("static preload"):
+            static_preload(model, settings)
     elif model.spin_lock is not None:
         # the input-spin lock exists only for the static preload (static_preload releases it);
         # without the preload it would hold the input gear's angle and stop the train

@@ -16,6 +16,7 @@ from typing import Callable
 
 from exudyn_model.config.params import TrainParams
 from exudyn_model.engine.coupling import describe, two_stage_series, variant_options
+from exudyn_model.mbs.progress import as_reporter
 from exudyn_model.mbs.solve import SolverSettings
 from exudyn_model.system.build import build_train
 from exudyn_model.system.options import ModelOptions
@@ -73,32 +74,38 @@ def prepare_out(out) -> Path:
 
 
 def run_variants(train: TrainParams, options: ModelOptions, settings: SolverSettings, names, out,
-                 say: Callable[[str], None] = print, progress: bool = True) -> CaseRuns:
-    """Run the variants `names` of the case (module docstring) into folder `out` (prepare_out)."""
+                 say: Callable[[str], None] = print, progress=True) -> CaseRuns:
+    """Run the variants `names` of the case (module docstring) into folder `out` (prepare_out). progress: a
+    ``mbs.progress.Reporter`` (its messages, a bar or sparse lines per reduction, preload and run, an overall
+    ETA), or True / False: a new one whose messages go to `say`."""
     names = check_variants(names)
     out = prepare_out(out)
+    rep = as_reporter(progress, say)
     runs = CaseRuns()
     series = None  # the two-stage engine series, computed once and shared by the variants
     t0 = time.perf_counter()
-    for name in names:
-        opts = variant_options(options, VARIANTS[name])
-        say(f"[{name}] building the {opts.shafts} model (engine: {opts.engine_model}"
-            + (f", {opts.coupling}, {opts.crankshaft} crankshaft" if opts.engine_model == "multibody" else "") + ") ...")
-        if opts.engine_model == "multibody" and opts.coupling == "two-stage" and series is None:
-            say(f"  two-stage: the {opts.crankshaft}-crankshaft engine alone at its speed ...")
-            series = two_stage_series(train, opts.crankshaft, opts.n_engine_orders, gravity=opts.gravity,
-                                      progress=lambda msg: say("  " + msg))
-            say(f"  engine series: T0 = {series.t0:.1f} N m, fit error {100 * series.rel_rms_error:.3f} %")
-        model = build_train(train, opts, progress=lambda msg: say("  " + msg),
-                            engine_series=series if opts.coupling == "two-stage" else None)
-        r = run(model, settings, progress=progress)
-        r.meta["engine"] = describe(model)
-        r.meta["variant"] = name
-        r.save(out / name)
-        runs.results[name] = r
-        if not r.completed:
-            runs.stopped = name  # the caller reports it
-            break
-        say(f"[{name}] done in {r.meta['wall_time_s']:.1f} s ({r.meta['steps_per_s']:.0f} steps/s)")
+    with rep.overall(len(names) * settings.t_end):
+        for name in names:
+            opts = variant_options(options, VARIANTS[name])
+            step = rep.child(f"[{name}] ")
+            step.say(f"building the {opts.shafts} model (engine: {opts.engine_model}"
+                     + (f", {opts.coupling}, {opts.crankshaft} crankshaft" if opts.engine_model == "multibody" else "")
+                     + ") ...")
+            if opts.engine_model == "multibody" and opts.coupling == "two-stage" and series is None:
+                step.say(f"  two-stage: the {opts.crankshaft}-crankshaft engine alone at its speed ...")
+                series = two_stage_series(train, opts.crankshaft, opts.n_engine_orders, gravity=opts.gravity,
+                                          progress=step.child("  "))
+                step.say(f"  engine series: T0 = {series.t0:.1f} N m, fit error {100 * series.rel_rms_error:.3f} %")
+            model = build_train(train, opts, progress=step.child("  "),
+                                engine_series=series if opts.coupling == "two-stage" else None)
+            r = run(model, settings, progress=step)
+            r.meta["engine"] = describe(model)
+            r.meta["variant"] = name
+            r.save(out / name)
+            runs.results[name] = r
+            if not r.completed:
+                runs.stopped = name  # the caller reports it
+                break
+            step.say(f"done in {r.meta['wall_time_s']:.1f} s ({r.meta['steps_per_s']:.0f} steps/s)")
     runs.wall_s = time.perf_counter() - t0
     return runs
