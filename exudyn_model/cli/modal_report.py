@@ -19,7 +19,9 @@ from pathlib import Path
 import re
 import time
 
-from exudyn_model.cli.common import add_train_arguments, fail, load_train_arguments, warn_implausible
+from exudyn_model.cli.common import (add_progress_arguments, add_train_arguments, fail, load_train_arguments, reporter,
+                                     warn_implausible)
+from exudyn_model.cli.shaft_modal import add_shaft_arguments, shaft_report
 from exudyn_model.config import parts as tp
 from exudyn_model.config.operating_point import operating_point
 from exudyn_model.config.run_limits import check_crank_element_size, check_option, check_out_dir
@@ -140,11 +142,16 @@ def main(argv=None) -> int:
     ap.add_argument("--crank-element-size", type=float, default=None,
                     help="crankshaft element size [m], 0.016 to crankpin diameter / 2 (default: the mesher's "
                          "default)")
+    add_shaft_arguments(ap)
+    add_progress_arguments(ap)
     a = ap.parse_args(argv)
     t_start = time.perf_counter()
+    if a.shaft is not None:  # a shaft file alone (exudyn_model.cli.shaft_modal)
+        return shaft_report(a, write_body, reporter(a))
 
     def say(msg):
-        print(f"[{time.perf_counter() - t_start:7.1f} s] {msg}", flush=True)
+        if not a.quiet:
+            print(f"[{time.perf_counter() - t_start:7.1f} s] {msg}", flush=True)
 
     try:  # the whole train file and every option, before any mesh
         train = load_train_arguments(a)

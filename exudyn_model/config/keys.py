@@ -245,9 +245,13 @@ TRAIN = {
     "coupling": Key("table", table="coupling"),
 }
 
+# a shaft file (config.shaft_file, `powertrain modal --shaft FILE.toml`): the shafts and their materials only
+SHAFT_FILE = {k: TRAIN[k] for k in ("title", "allow_implausible", "materials", "fe", "shafts")}
+
 SECTIONS = {"train": TRAIN, "material": MATERIAL, "fe": FE, "segment": SEGMENT, "seat": SEAT, "shaft": SHAFT,
             "gear": GEAR, "gear_pair": GEAR_PAIR, "bearing": BEARING, "engine": ENGINE, "crankshaft": CRANKSHAFT,
             "load": LOAD, "coupling": COUPLING}
+SECTIONS["shaft_file"] = SHAFT_FILE
 
 # keys that existed and were removed: the reason replaces "unknown key"
 REMOVED = {

@@ -34,6 +34,8 @@ OPTION_RANGES = {
     "--f-max": (50.0, 20000.0, "Hz", "highest frequency of the modal comparison"),
     "--bearing-load": (1.0, 1e6, "N", "nominal radial bearing load"),
     "--eigenmodes": (1, 200, "", "fixed-interface eigenmodes of the crankshaft (default 8)"),
+    "--support-stiffness": (1e4, 1e12, "N/m", "radial stiffness of a shaft file's bearing seats (ball bearings "
+                                              "~1e8 .. 1e9 N/m)"),
 }
 
 

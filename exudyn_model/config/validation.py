@@ -64,15 +64,16 @@ def spelled(name: str, key: Key) -> str:
     return f"{name}_{key.unit}" if key.unit else name
 
 
-def check_document(raw: Mapping[str, Any]) -> Checked:
-    """Check a parsed train file (the mapping tomllib gives) against keys.TRAIN."""
+def check_document(raw: Mapping[str, Any], section: str = "train") -> Checked:
+    """Check a parsed train file (the mapping tomllib gives) against keys.TRAIN (section "train"), or a shaft
+    file against keys.SHAFT_FILE (section "shaft_file")."""
     if not isinstance(raw, Mapping):
         raise ConfigError(f"train: a train description must be a TOML table, got {show(raw)}")
     allow = raw.get(OVERRIDE, False)
     if not isinstance(allow, bool):
         raise ConfigError(f"{OVERRIDE} must be true or false (a TOML boolean, without quotes), got {show(allow)}")
     ctx = Checked(allow, [], raw)
-    _check_table(raw, "train", "", ctx)
+    _check_table(raw, section, "", ctx)
     return ctx
 
 
@@ -91,7 +92,7 @@ def _resolve(raw_key: str, spec: Mapping[str, Key], section: str, where: str) ->
             raise ConfigError(f"{path}: {REMOVED[(section, name)]}")
         spellings = [spelled(f, k) for f, k in spec.items()]
         close = difflib.get_close_matches(raw_key, spellings, n=1, cutoff=0.6)
-        what = "section or key" if section == "train" else "key"
+        what = "section or key" if section in ("train", "shaft_file") else "key"
         hint = f" (did you mean '{close[0]}'?)" if close else ""
         raise ConfigError(f"{where or 'train'}: unknown {what} {raw_key!r}{hint}; allowed keys: {', '.join(spellings)}")
     key = spec[name]
