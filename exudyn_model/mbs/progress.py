@@ -93,8 +93,10 @@ class Phase:
     """One phase of a program: `label`; `total` (None: unknown, the elapsed time is shown) in `unit`;
     overall: its progress counts towards the overall ETA. Use as a context manager or call close()."""
 
-    def __init__(self, shared: _Shared, label: str, total: float | None, unit: str, overall: bool, lazy: bool):
-        self.shared, self.label, self.total, self.unit, self.overall = shared, label, total, unit, overall
+    def __init__(self, shared: _Shared, label: str, total: float | None, unit: str, overall: bool, lazy: bool,
+                 prefix: str = ""):
+        self.shared, self.label, self.total, self.unit, self.overall = shared, prefix + label, total, unit, overall
+        self.prefix = prefix
         self.done = 0.0
         self.t0 = time.perf_counter()
         self.note_text = ""
@@ -142,17 +144,19 @@ class Phase:
                 self._line(now)
 
     def note(self, text: str) -> None:
-        """What the phase does now: a message line, and the bar's suffix."""
+        """A message of the phase: printed as a line; on a bar, its last clause after '; ' (what the phase does
+        now, e.g. "Craig-Bampton reduction") becomes the bar's suffix."""
         if self.closed:
             return
         if not self.started:
             self._start()
         self.note_text = text
         sh = self.shared
-        _message(sh, text)
+        _message(sh, self.prefix + text)
         if sh.mode == "bars":
+            now = text.rpartition("; ")[2] if "; " in text else ""
             with sh.lock:
-                self.bar.set_postfix_str(_short(text), refresh=True)
+                self.bar.set_postfix_str(_short(now), refresh=True)
 
     def _line(self, now: float) -> None:
         self.last_line = now
@@ -234,7 +238,7 @@ class Reporter:
     def phase(self, label: str, total: float | None = None, unit: str = "", overall: bool = False,
               lazy: bool = False) -> Phase:
         """A new phase (see Phase); lazy: shown only from its first update or note (a cache hit shows nothing)."""
-        return Phase(self.shared, self.prefix + label, total, unit, overall, lazy)
+        return Phase(self.shared, label, total, unit, overall, lazy, self.prefix)
 
     @contextmanager
     def overall(self, total: float, unit: str = "s"):
@@ -246,8 +250,8 @@ class Reporter:
             if sh.mode == "bars":
                 sh.overall_bar = tqdm(total=float(total), desc="all runs", file=sh.stream, position=0, leave=False,
                                       bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.4g}/{total:.4g} " + unit
-                                      + " simulated [{elapsed}, ETA {postfix}]", dynamic_ncols=True)
-                sh.overall_bar.set_postfix_str("?", refresh=True)
+                                      + " simulated [{elapsed}{postfix}]", dynamic_ncols=True)
+                sh.overall_bar.set_postfix_str("ETA ?", refresh=True)
         try:
             yield self
         finally:
@@ -314,7 +318,7 @@ def _refresh_overall(sh: _Shared) -> None:
         return
     done, _ = sh.current_overall()
     sh.overall_bar.n = min(done, sh.overall_total)
-    sh.overall_bar.set_postfix_str(duration(sh.overall_eta()), refresh=True)
+    sh.overall_bar.set_postfix_str(f"ETA {duration(sh.overall_eta())}", refresh=True)
 
 
 def _ensure_thread(sh: _Shared) -> None:

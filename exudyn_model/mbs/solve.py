@@ -115,15 +115,24 @@ def quiet_allocation_check():
 class Progress:
     """A per-step tracker of the simulated time (``t_sim`` [s], what a stopped run reached); feeds the phase
     `label` of `reporter` (exudyn_model.mbs.progress: a bar, or a line per 10 %; None: silent) at most every
-    `every` seconds of wall time. The phase opens at the first step and closes in :meth:`finish`."""
+    `every` seconds of wall time. Counts from :meth:`start` on (the static preload also calls the step
+    updater, at its load-step "time" 1): the phase opens at the first step after it and closes in
+    :meth:`finish`."""
 
     def __init__(self, t_end, reporter: Reporter | None = None, label: str = "time integration", every: float = 0.2):
         self.t_end, self.reporter, self.label, self.every = t_end, reporter, label, every
         self.last = time.perf_counter()
         self.t_sim = 0.0
         self.phase = None
+        self.active = False
+
+    def start(self) -> None:
+        """The time integration begins (solve_dynamic calls it)."""
+        self.active, self.t_sim = True, 0.0
 
     def __call__(self, mbs, t_end, h):
+        if not self.active:
+            return
         self.t_sim = t_end
         if self.reporter is None:
             return
@@ -192,6 +201,7 @@ def solve_dynamic(mbs, settings: SolverSettings, tracker: Progress) -> SolveOutc
     ss = exudyn_settings(settings)
     t0 = time.perf_counter()
     message, ok = "", True
+    tracker.start()
     try:
         with quiet_allocation_check(), stop_on_signals(mbs) as caught:
             ok = bool(mbs.SolveDynamic(ss, autoAssemble=False))

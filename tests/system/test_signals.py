@@ -20,7 +20,7 @@ def test_signal_mid_run_keeps_the_results(tmp_path, sig):
                           "--variants", "baseline", "--out", str(tmp_path)],
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=dict(os.environ))
     for line in p.stdout:  # wait until the time integration runs (its first progress line)
-        if line.lstrip().startswith("t = "):
+        if "time integration:" in line:
             break
     p.send_signal(sig)
     out, err = p.communicate(timeout=120)
