@@ -33,6 +33,7 @@ from exudyn_model.report.figures import case_figures
 from exudyn_model.report.summary import case_markdown
 from exudyn_model.system.options import ModelOptions
 from exudyn_model.system.steady_case import VARIANTS, check_variants, run_variants
+from fem.optional import MissingDependency
 
 
 def _backlash(text, train):
@@ -126,7 +127,7 @@ def main(argv=None) -> int:
     warn_implausible(train)
     try:
         runs = run_variants(train, options, settings, names, out, say=say, progress=rep)
-    except (ConfigError, ValueError, RuntimeError, OSError) as e:
+    except (ConfigError, ValueError, RuntimeError, OSError, MissingDependency) as e:
         return fail(e)
     if not runs.completed:
         print(f"[{runs.stopped}] stopped: {runs.results[runs.stopped].message} (saved to {out / runs.stopped})",

@@ -33,6 +33,7 @@ from exudyn_model.mbs.progress import callback_phase
 from exudyn_model.mbs.solve import SolverSettings
 from exudyn_model.physics.engine import engine_torque
 from exudyn_model.physics.engine_loads import crankpin_loads
+from fem.optional import MissingDependency
 
 
 def _figures(res, engine, indicator, summ, out: Path, sample_dt: float) -> list[str]:
@@ -152,8 +153,11 @@ def main(argv=None) -> int:
         if a.eigenmodes is not None:
             st = dataclasses.replace(st, n_eigenmodes=a.eigenmodes)
         rep.say(f"crankshaft: Craig-Bampton model ({st})")
-        with callback_phase(rep.child("  "), "crankshaft reduction") as say:
-            reduced = reduce_crankshaft(geometry, st, progress=say)
+        try:
+            with callback_phase(rep.child("  "), "crankshaft reduction") as say:
+                reduced = reduce_crankshaft(geometry, st, progress=say)
+        except MissingDependency as e:  # gmsh, an optional dependency (fem.optional)
+            return fail(e)
         rep.say(f"  {reduced.model.n_modes} modes, {'from the cache' if reduced.from_cache else 'computed'}")
     period = 4 * math.pi / engine.speed
     settings = SolverSettings(t_end=a.cycles * period, step=a.step, output_step=a.step)

@@ -58,6 +58,7 @@ from fem import cache
 from fem.assembly import assemble
 from fem.crankshaft_mesh import mesh_crankshaft
 from fem.mesh import SolidMesh
+from fem.optional import require
 from fem.reduction import CraigBamptonModel, craig_bampton
 
 REDUCTION_VERSION = 3
@@ -176,7 +177,7 @@ class ReducedCrankshaft:
 
 
 def build_mesh(geometry, settings: CrankshaftReductionSettings):
-
+    require("gmsh")  # the optional mesher: a clear MissingDependency (pip install ".[crankshaft]") if it is missing
     return mesh_crankshaft(geometry, element_size=settings.element_size, order=settings.order)
 
 
