@@ -10,8 +10,8 @@ from __future__ import annotations
 import argparse
 import time
 
-from exudyn_model.cli.common import (add_progress_arguments, add_train_arguments, fail, load_train_arguments, reporter,
-                                     warn_implausible)
+from exudyn_model.cli.common import (add_progress_arguments, add_train_arguments, fail, load_train_arguments,
+                                     reporter, warn_implausible)
 from exudyn_model.config import parts as tp
 from exudyn_model.config.operating_point import operating_point
 from exudyn_model.config.params import ConfigError

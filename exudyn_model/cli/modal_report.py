@@ -19,8 +19,8 @@ from pathlib import Path
 import re
 import time
 
-from exudyn_model.cli.common import (add_progress_arguments, add_train_arguments, fail, load_train_arguments, reporter,
-                                     warn_implausible)
+from exudyn_model.cli.common import (add_progress_arguments, add_train_arguments, fail, load_train_arguments,
+                                     reporter, warn_implausible)
 from exudyn_model.cli.shaft_modal import add_shaft_arguments, shaft_report
 from exudyn_model.config import parts as tp
 from exudyn_model.config.operating_point import operating_point

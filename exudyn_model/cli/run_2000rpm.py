@@ -21,8 +21,8 @@ import argparse
 import json
 import sys
 
-from exudyn_model.cli.common import (add_progress_arguments, add_train_arguments, fail, load_train_arguments, reporter,
-                                     warn_implausible)
+from exudyn_model.cli.common import (add_progress_arguments, add_train_arguments, fail, load_train_arguments,
+                                     reporter, warn_implausible)
 from exudyn_model.config.files import write_text_atomic
 from exudyn_model.config.params import ConfigError
 from exudyn_model.config.parts import check_crankshaft_matches_engine

@@ -21,8 +21,8 @@ import math
 from pathlib import Path
 import time
 
-from exudyn_model.cli.common import (add_progress_arguments, add_train_arguments, fail, load_train_arguments, reporter,
-                                     warn_implausible)
+from exudyn_model.cli.common import (add_progress_arguments, add_train_arguments, fail, load_train_arguments,
+                                     reporter, warn_implausible)
 from exudyn_model.config.params import ConfigError
 from exudyn_model.config.parts import check_crankshaft_matches_engine, flywheel_params
 from exudyn_model.config.run_limits import check_crank_element_size, check_engine_run, check_option, check_out_dir

@@ -15,8 +15,8 @@ import platform
 import sys
 import time
 
-from exudyn_model.cli.common import (add_progress_arguments, add_train_arguments, fail, load_train_arguments, reporter,
-                                     warn_implausible)
+from exudyn_model.cli.common import (add_progress_arguments, add_train_arguments, fail, load_train_arguments,
+                                     reporter, warn_implausible)
 from exudyn_model.config.files import write_text_atomic
 from exudyn_model.config.params import ConfigError
 from exudyn_model.config.run_limits import check_out_dir, check_train_run
