@@ -139,9 +139,10 @@ class Phase:
             frac = self.done / self.total
             now = time.perf_counter()
             if frac + 1e-12 >= self.next_fraction or now - self.last_line >= LINE_EVERY_S:
-                while self.next_fraction <= frac + 1e-12:
-                    self.next_fraction += LINE_FRACTION
-                self._line(now)
+                with sh.lock:  # the refresh thread's once-a-minute line may be due at the same moment
+                    while self.next_fraction <= frac + 1e-12:
+                        self.next_fraction += LINE_FRACTION
+                    self._line(now)
 
     def note(self, text: str) -> None:
         """A message of the phase: printed as a line; on a bar, its last clause after '; ' (what the phase does
