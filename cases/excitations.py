@@ -1,6 +1,7 @@
 """Excitation figures of the paper (Fig. 3, 5, 6, 7, 8, 10) as PNG + CSV.
 
-The program is exudyn_model.cli.excitations (installed as `powertrain-excitations`); `python cases/excitations.py --help`
+The program is exudyn_model.cli.excitations (installed as `powertrain excitations` and `powertrain-excitations`);
+`python cases/excitations.py --help`
 lists its options.
 """
 from pathlib import Path

@@ -1,6 +1,7 @@
 """Modal analysis report of the train's shafts (and the crankshaft).
 
-The program is exudyn_model.cli.modal_report (installed as `powertrain-modal`); `python cases/modal_report.py --help`
+The program is exudyn_model.cli.modal_report (installed as `powertrain modal` and `powertrain-modal`);
+`python cases/modal_report.py --help`
 lists its options.
 """
 from pathlib import Path

@@ -1,6 +1,7 @@
 """The steady 2000 r/min case of the paper (section 5.2), figures and summary.
 
-The program is exudyn_model.cli.run_2000rpm (installed as `powertrain-run`); `python cases/run_2000rpm.py --help`
+The program is exudyn_model.cli.run_2000rpm (installed as `powertrain run` and `powertrain-run`);
+`python cases/run_2000rpm.py --help`
 lists its options.
 """
 from pathlib import Path

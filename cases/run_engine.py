@@ -1,6 +1,7 @@
 """The multibody engine at 2000 r/min (paper section 2, Fig. 5 and 6).
 
-The program is exudyn_model.cli.run_engine (installed as `powertrain-engine`); `python cases/run_engine.py --help`
+The program is exudyn_model.cli.run_engine (installed as `powertrain engine` and `powertrain-engine`);
+`python cases/run_engine.py --help`
 lists its options.
 """
 from pathlib import Path

@@ -1,6 +1,7 @@
 """The paper's section 5.2 side by side with ours: runs the steady case and writes validation.md.
 
-The program is exudyn_model.cli.validate_paper (installed as `powertrain-validate`); `python cases/validate_paper.py --help`
+The program is exudyn_model.cli.validate_paper (installed as `powertrain validate` and `powertrain-validate`);
+`python cases/validate_paper.py --help`
 lists its options.
 """
 from pathlib import Path

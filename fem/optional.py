@@ -1,9 +1,10 @@
 """Optional dependencies: imported where a feature needs them, with an error that says how to install them.
 
-gmsh (the crankshaft's tet mesh, fem.crankshaft_mesh) is the optional one: ``pip install "powertrain-mbd[crankshaft]"``
-(from a checkout: ``pip install ".[crankshaft]"``). Its PyPI wheel also needs the X11/OpenGL libraries of the system
-(libGLU, libGL, libXcursor, libXft, libXinerama: on Debian/Ubuntu ``apt-get install libglu1-mesa libxcursor1
-libxft2 libxinerama1``); without them ``import gmsh`` fails with an OSError, reported the same way.
+gmsh (the crankshaft's tet mesh, fem.crankshaft_mesh) is the optional one:
+``pip install "powertrain-mbd[crankshaft]"`` (from a checkout: ``pip install ".[crankshaft]"``). Its PyPI wheel
+also needs the X11/OpenGL libraries of the system (libGLU, libGL, libXcursor, libXft, libXinerama: on
+Debian/Ubuntu ``apt-get install libglu1-mesa libxcursor1 libxft2 libxinerama1``); without them ``import gmsh``
+fails with an OSError, reported the same way.
 """
 from __future__ import annotations
 

@@ -26,8 +26,8 @@ def test_gmsh_without_its_system_libraries_names_them(monkeypatch):
         raise OSError("libGLU.so.1: cannot open shared object file: No such file or directory")
 
     monkeypatch.setattr(optional, "import_module", broken)
-    with pytest.raises(MissingDependency, match=r"gmsh is installed but cannot be loaded \(libGLU.so.1.*apt-get install "
-                                                r"libglu1-mesa"):
+    with pytest.raises(MissingDependency, match=r"gmsh is installed but cannot be loaded \(libGLU.so.1.*"
+                                                r"apt-get install libglu1-mesa"):
         require("gmsh")
 
 

@@ -116,8 +116,8 @@ class Phase:
             sh.open.append(self)
             if sh.mode == "bars":
                 position = 1 if sh.overall_bar is not None else 0
-                fmt = ("{desc}: {percentage:3.0f}%|{bar}| {n:.4g}/{total:.4g} " + self.unit + " [{elapsed}<{remaining}]"
-                       "{postfix}") if self.total else "{desc}: {elapsed}{postfix}"
+                fmt = ("{desc}: {percentage:3.0f}%|{bar}| {n:.4g}/{total:.4g} " + self.unit
+                       + " [{elapsed}<{remaining}]{postfix}") if self.total else "{desc}: {elapsed}{postfix}"
                 self.bar = tqdm(total=self.total, desc=self.label, file=sh.stream, position=position, leave=False,
                                 bar_format=fmt, dynamic_ncols=True, mininterval=0.2)
             _ensure_thread(sh)
@@ -170,7 +170,8 @@ class Phase:
             more = self.shared.overall_text() if self.overall else ""
             _write(self.shared, text + (f"; {more}" if more else ""))
         else:
-            _write(self.shared, f"{self.label}: {wall:.0f} s so far" + (f" ({self.note_text})" if self.note_text else ""))
+            note = f" ({self.note_text})" if self.note_text else ""
+            _write(self.shared, f"{self.label}: {wall:.0f} s so far{note}")
 
     def tick(self) -> None:
         """From the refresh thread: redraw the bar (its elapsed time) or, in a log, the once-a-minute line."""

@@ -45,7 +45,8 @@ def test_the_example_is_the_paper_trains_intermediate_shaft():
                                          r"materials, fe, shafts"),
     (lambda t: t.replace('outer_diameter_mm = 30.0', 'outer_diameter_mm = 3.0'),
      r"shafts\[0\] \('rod'\).segments\[0\].outer_diameter_mm = 3.0 is outside the plausible range"),
-    (lambda t: t.replace('materials', 'materiels', 1), r"unknown section or key 'materiels' \(did you mean 'materials'\?\)"),
+    (lambda t: t.replace('materials', 'materiels', 1),
+     r"unknown section or key 'materiels' \(did you mean 'materials'\?\)"),
     (lambda t: t.split("[[shafts]]")[0].replace("[materials.steel]", "title = 'x'\n[materials.steel]"),
      r"missing section \[\[shafts\]\]"),
 ])

@@ -113,7 +113,8 @@ def test_callback_phase_shows_a_reduction_only_when_it_runs(clock):
         say("meshed")
         clock.advance(20.0)
         say("reduced")
-    assert out.getvalue().splitlines() == ["[case] meshed", "[case] reduced", "[case] shaft reduction: done in 20.0 s"]
+    assert out.getvalue().splitlines() == ["[case] meshed", "[case] reduced",
+                                           "[case] shaft reduction: done in 20.0 s"]
     seen = []
     with callback_phase(seen.append, "x") as say:  # a plain callback passes through
         say("m")
@@ -146,7 +147,7 @@ def test_a_program_in_a_pipe_prints_a_few_lines_per_run(tmp_path):
     progress = [s for s in lines if "time integration:" in s]
     assert 1 <= len(progress) <= 10 and "(100 %)" in progress[-1], lines
     assert len(lines) < 20 and "\r" not in r.stdout, lines
-    quiet = subprocess.run([sys.executable, "-m", "exudyn_model.cli.main", "engine", "--cycles", "1", "--step", "5e-5",
-                            "--no-figures", "--quiet", "--out", str(tmp_path / "q")], capture_output=True, text=True,
-                           timeout=300, env=dict(os.environ, PYTHONPATH=str(ROOT)))
+    quiet = subprocess.run([sys.executable, "-m", "exudyn_model.cli.main", "engine", "--cycles", "1", "--step",
+                            "5e-5", "--no-figures", "--quiet", "--out", str(tmp_path / "q")], capture_output=True,
+                           text=True, timeout=300, env=dict(os.environ, PYTHONPATH=str(ROOT)))
     assert quiet.returncode == 0 and quiet.stdout == "", quiet.stdout
