@@ -14,7 +14,7 @@ import pytest
 exu = pytest.importorskip("exudyn")
 from exudyn.itemInterface import (CoordinateConstraint, LoadForceVector, LoadTorqueVector,  # noqa: E402
                                   MarkerBodyRigid, MarkerNodeCoordinate, NodePointGround, NodeRigidBodyEP,
-                                  NodeRigidBodyRxyz, ObjectRigidBody, SensorNode)
+                                  NodeRigidBodyRxyz, ObjectRigidBody)
 from exudyn.utilities import InertiaCylinder  # noqa: E402
 
 from exudyn_model.bearings.bushing import eq8_global  # noqa: E402
