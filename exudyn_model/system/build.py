@@ -74,6 +74,7 @@ class TrainModel:
     gear_ratio: float = 1.0
     input_gear: str = ""
     output_gear: str = ""
+    reductions: dict = field(default_factory=dict)  # shaft name -> its fem.pipeline.ReducedShaft (system.animation)
 
 
 # the mesh error of Eq. 5 from the tolerance that measures transmission error: the tooth-to-tooth
@@ -111,6 +112,7 @@ def build_train(train: TrainParams, options: ModelOptions = ModelOptions(), prog
         full = boundary.get("boundary", train.fe.boundary) == "full"
         red = reduce_train_shaft(train, sp.name, with_ffrf=flexible, with_rotor=flexible and full, progress=say,
                                  **boundary)
+        model.reductions[sp.name] = red
         origin = (sp.center_xy[0], sp.center_xy[1], sp.z_offset)
         model.shafts[sp.name] = add_shaft(mbs, red, origin, kind=options.shafts, omega=op.shaft_speeds[sp.name],
                                           stiffness_scale=options.stiffness_scale,

@@ -163,6 +163,9 @@ def collect_results(model, settings, wall: float, completed: bool, stopped_at: f
     t = ref[:, 0].copy()
     sig = {}
     for key, sn in model.sensors.items():
+        if isinstance(sn, list):  # a group of sensors, one 2-D signal (system.animation: shaft:<name>:q, gear:<name>:q)
+            sig[key] = np.hstack([_resample(t, mbs.GetSensorStoredData(s)) for s in sn])
+            continue
         data = _resample(t, mbs.GetSensorStoredData(sn))
         kind = key.split(":")
         if kind[0] == "mesh" and kind[2] in ("force", "deflection", "force_coast", "deflection_coast"):
@@ -233,7 +236,8 @@ def sane_until(t, signals: dict, speeds: dict) -> float:
     A diverged run's last samples are runaway values; this says where they begin."""
     ok = np.ones(len(t), bool)
     for v in signals.values():
-        ok &= np.isfinite(v)
+        f = np.isfinite(v)
+        ok &= f if f.ndim == 1 else f.all(axis=tuple(range(1, f.ndim)))  # 2-D signals (system.animation)
     for key, w0 in speeds.items():
         if key in signals:
             ok &= np.abs(signals[key] - w0) <= SANE_SPEED_DEVIATION * abs(w0)
