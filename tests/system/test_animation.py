@@ -1,0 +1,217 @@
+"""The ParaView animation (exudyn_model.system.animation) against the run it shows.
+
+References: the run's own recorded seat coordinates (a seat ring is rigid, RBE2: its nodes move
+as u_j + theta_j x r), the recorded gear angles and bearing-force signals, Exudyn's own
+positions of an FFRF body's mesh nodes and of a rigid body's points
+(GetObjectOutputSuperElement / GetObjectOutputBody), and the 90-degree symmetry of the shaft
+mesh (a quarter turn maps nodes onto nodes, so the pulled-back field can be compared with the
+non-rotating field read at the rotated node). The files are read back with meshio, the .pvd
+with an XML parser.
+"""
+from types import SimpleNamespace
+
+from exudyn.rigidBodyUtilities import RotXYZ2RotationMatrix
+import exudyn as exu
+import meshio
+import numpy as np
+import pytest
+from scipy.spatial import cKDTree
+
+from exudyn_model.config.params import load_train
+from exudyn_model.mbs.solve import SolverSettings, exudyn_settings
+from exudyn_model.shafts.body import add_shaft
+from exudyn_model.shafts.reduce import reduce_train_shaft
+from exudyn_model.system.animation import AnimationSpec, add_animation_sensors, read_pvd, write_animation
+from exudyn_model.system.animation_shapes import rotation_z, rotor_spin, shaft_frame, shaft_shape
+from exudyn_model.system.build import build_train
+from exudyn_model.system.options import ModelOptions
+from exudyn_model.system.simulate import run
+
+T_END = 0.004
+SPEC = AnimationSpec(window=(0.0, T_END), fps=2500, scale=1.0)
+
+
+@pytest.fixture(scope="module")
+def train():
+    return load_train()
+
+
+@pytest.fixture(scope="module")
+def animated(train, tmp_path_factory):
+    model = build_train(train, ModelOptions(shafts="rotor"))
+    add_animation_sensors(model)
+    res = run(model, SolverSettings(t_end=T_END), progress=False)
+    pvd = write_animation(model, res, tmp_path_factory.mktemp("anim"), SPEC)
+    return model, res, pvd
+
+
+def _frames(pvd):
+    frames = {}
+    for d in read_pvd(pvd):
+        frames.setdefault(d["timestep"], {})[d["name"]] = d["file"]
+    return frames
+
+
+def _origin(train, name):
+    placement = next(s for s in train.shafts if s.name == name)
+    return np.array([placement.center_xy[0], placement.center_xy[1], placement.z_offset])
+
+
+def test_pvd_lists_every_frame_with_its_time_and_the_files_open_with_meshio(animated):
+    model, res, pvd = animated
+    frames = _frames(pvd)
+    assert np.allclose(sorted(frames), np.arange(11) / 2500, rtol=0, atol=1e-9)  # 0, 0.4 ms, ..., 4 ms
+    assert set(frames) <= set(res.t.tolist())  # each frame at a recorded sample
+    parts = {f"shaft:{s.name}" for s in model.train.shafts} | {"gears", "bearings"}
+    for t, files in frames.items():
+        assert set(files) == parts, t
+    last = frames[max(frames)]
+    for name, f in last.items():
+        m = meshio.read(f)
+        assert len(m.points) > 0 and np.all(np.isfinite(m.points)), name
+    shaft = meshio.read(last["shaft:input"])
+    assert shaft.cells[0].type == "hexahedron20" and shaft.point_data["displacement"].shape == shaft.points.shape
+
+
+@pytest.mark.parametrize("shaft", ["input", "output"])
+def test_seat_ring_moves_by_the_recorded_seat_coordinates(animated, shaft):
+    """At every frame, each seat ring's nodes are displaced by u_j + theta'_j x (x - c_j) (exactly, the
+    ring is rigid) and sit where the recorded seat node's rotation Rxyz(theta_j) puts them (to the
+    second order of the small angles)."""
+    model, res, pvd = animated
+    red = model.reductions[shaft]
+    shape = shaft_shape(shaft, "rotor", red, _origin(model.train, shaft))
+    q = res[f"shaft:{shaft}:q"]
+    names = red.model.interface_names
+    X = shape.nodes
+    for t, files in _frames(pvd).items():
+        i = int(np.argmin(np.abs(res.t - t)))
+        m = meshio.read(files[f"shaft:{shaft}"])
+        disp = m.point_data["displacement"]
+        phi = rotor_spin(shape, q[i])
+        ref = X @ rotation_z(phi).T + shape.origin
+        assert np.allclose(m.points, ref + disp, rtol=0, atol=1e-12)
+        for j, seat in enumerate(names):
+            u, theta = q[i, 6 * j:6 * j + 3], q[i, 6 * j + 3:6 * j + 6]
+            ring = shape.rings[seat]
+            c = shape.origin + [0.0, 0.0, red.geometry.seat(seat).z_center]
+            expected = u + np.cross(theta - [0.0, 0.0, phi], ref[ring] - c)
+            scale = np.max(np.abs(disp[ring]))
+            assert scale > 0
+            assert np.max(np.abs(disp[ring] - expected)) <= 1e-9 * scale, (t, seat)
+            # independent of phi: the ring turned by the seat node's own rotation (Exudyn's Rxyz), moved by u
+            exact = c + u + (X[ring] - (c - shape.origin)) @ RotXYZ2RotationMatrix(theta).T
+            small = theta - [0.0, 0.0, phi]
+            second_order = 2 * (small @ small) * np.max(np.linalg.norm(X[ring] - (c - shape.origin), axis=1))
+            assert np.max(np.abs(m.points[ring] - exact)) <= max(second_order, 1e-6 * scale), (t, seat)
+
+
+def test_each_gear_turns_by_its_recorded_angle(animated):
+    model, res, pvd = animated
+    frames = _frames(pvd)
+    t = max(frames)
+    i = int(np.argmin(np.abs(res.t - t)))
+    m = meshio.read(frames[t]["gears"])
+    gear_of_cell = m.cell_data["gear"][0]
+    cells = m.cells[0].data
+    for k, g in enumerate(model.train.gears):
+        q = res[f"gear:{g.name}:q"][i]
+        # Exudyn's rotation matrix of the gear node at the end of the run = the one of the recorded angles
+        if i == len(res.t) - 1:
+            A = np.array(model.mbs.GetNodeOutput(model.gears[g.name].node, exu.OutputVariableType.RotationMatrix))
+            assert np.allclose(A.reshape(3, 3), RotXYZ2RotationMatrix(q[3:]), atol=1e-12)
+        first = cells[np.flatnonzero(gear_of_cell == k)[0]]  # nodes 0, 4: inner radius, angle 0, both faces
+        centre = model.shafts[g.shaft].seat_positions[g.seat] + q[:3]
+        d = 0.5 * (m.points[first[0]] + m.points[first[4]]) - centre  # mid-plane: the tilts act in second order
+        angle = np.arctan2(d[1], d[0])
+        assert abs(np.angle(np.exp(1j * (angle - q[5])))) < 1e-6, g.name
+        assert abs(q[5]) > 0.1  # it did turn (0.4-1.9 rad in 4 ms)
+
+
+def test_bearing_points_carry_the_recorded_forces(animated):
+    model, res, pvd = animated
+    for t, files in _frames(pvd).items():
+        i = int(np.argmin(np.abs(res.t - t)))
+        m = meshio.read(files["bearings"])
+        F = m.point_data["force"]
+        for k, b in enumerate(model.bearings):
+            assert np.array_equal(F[k], [res[f"bearing:{b}:F{c}"][i] for c in "xyz"]), b
+            seat = model.train.bearing(b).seat
+            c = model.shafts[model.train.bearing(b).shaft].seat_positions[seat]
+            assert np.linalg.norm(m.points[k] - c) < 1e-4  # at the seat (displaced by microns)
+
+
+def test_the_default_run_records_nothing_more_and_the_same_signals(train, animated):
+    model, res, _ = animated
+    plain = run(build_train(train, ModelOptions(shafts="rotor")), SolverSettings(t_end=T_END), progress=False)
+    extra = set(res.signals) - set(plain.signals)
+    assert extra == {f"shaft:{s.name}:q" for s in train.shafts} | {f"gear:{g.name}:q" for g in train.gears}
+    for k, v in plain.signals.items():
+        assert np.array_equal(v, res[k]), k
+    assert np.array_equal(plain.t, res.t)
+
+
+def test_a_quarter_turn_pulls_the_nonrotating_field_back_to_the_material_points(animated):
+    """v(X) = R(-phi) u(R(phi) X) at phi = 90 deg, where R(phi) X is again a node of the mesh: exact for
+    the seat part, within the Galerkin rotation generator's error (1e-4) for the eigenmodes."""
+    model, _, _ = animated
+    red = model.reductions["input"]
+    shape = shaft_shape("input", "rotor", red, np.zeros(3))
+    X = shape.nodes
+    R = rotation_z(0.5 * np.pi)
+    dist, perm = cKDTree(X).query(X @ R.T)  # node perm[i] sits where the quarter turn takes node i
+    assert np.max(dist) < 1e-9
+    rng = np.random.default_rng(1)
+    ns = shape.n_seats
+    for part in ("seats", "modes"):
+        q = np.zeros(shape.n_coordinates)
+        if part == "seats":
+            q[:6 * ns] = 1e-5 * rng.standard_normal(6 * ns)
+        else:
+            q[6 * ns:] = 1e-5 * rng.standard_normal(shape.n_coordinates - 6 * ns)
+        phi0 = rotor_spin(shape, q)
+        q_turned = q.copy()
+        q_turned[5:6 * ns:6] += 0.5 * np.pi  # the same state, turned a quarter about the axis
+        assert rotor_spin(shape, q_turned) == pytest.approx(phi0 + 0.5 * np.pi, abs=1e-12)
+        q0 = q.copy()
+        q0[5:6 * ns:6] -= phi0  # non-rotating field of the state without its spin
+        u = (shape.field @ q0).reshape(-1, 3)
+        _, disp = shaft_frame(shape, q_turned)
+        # disp at material node i = u at the spatial point R(phi) X_i = node perm[i]  (phi0 ~ 1e-6 rad off)
+        err = np.max(np.abs(disp - u[perm]))
+        tol = 1e-8 if part == "seats" else 2e-4
+        assert err <= tol * np.max(np.abs(u)) + abs(phi0) * np.max(np.abs(u)) * 10, part
+
+
+@pytest.mark.parametrize("kind", ["ffrf", "rigid"])
+def test_ffrf_and_rigid_frames_put_the_nodes_where_exudyn_has_them(train, kind):
+    """A free spinning input shaft with initial modal velocities: the frame's node positions (from the
+    animation sensors) equal Exudyn's own output for the body's mesh nodes / body points."""
+    red = reduce_train_shaft(train, "input", with_ffrf=kind == "ffrf")
+    origin = _origin(train, "input")
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    body = add_shaft(mbs, red, origin, kind=kind, omega=200.0)
+    if kind == "ffrf":
+        n = red.model.n_modes
+        mbs.SetNodeParameter(body.modal_node, "initialCoordinates_t", list(0.05 * np.sin(np.arange(n) + 1.0)))
+    else:
+        v = list(mbs.GetNodeParameter(body.frame_node, "initialVelocities"))
+        mbs.SetNodeParameter(body.frame_node, "initialVelocities", [0.1, -0.2, 0.05] + v[3:])
+    model = SimpleNamespace(mbs=mbs, shafts={"input": body}, reductions={"input": red}, gears={}, sensors={})
+    add_animation_sensors(model)
+    mbs.Assemble()
+    mbs.SolveDynamic(exudyn_settings(SolverSettings(t_end=2e-4, step=1e-5, output_step=1e-5)))
+    q = np.hstack([np.array(mbs.GetSensorStoredData(s))[-1, 1:] for s in model.sensors["shaft:input:q"]])
+    shape = shaft_shape("input", kind, red, origin, body.mode_basis)
+    ref, disp = shaft_frame(shape, q)
+    OV = exu.OutputVariableType
+    nodes = [0, 17, 1000, red.mesh.n_nodes - 1, *shape.rings[red.model.interface_names[-1]][:3]]
+    for k in nodes:
+        if kind == "ffrf":
+            x = mbs.GetObjectOutputSuperElement(body.body, OV.Position, int(k))
+        else:
+            x = mbs.GetObjectOutputBody(body.body, OV.Position,
+                                        localPosition=list(shape.nodes[k] - shape.center_of_mass))
+        assert np.allclose(ref[k] + disp[k], x, rtol=0, atol=1e-12), k
+    assert np.max(np.linalg.norm(disp, axis=1)) > 1e-7  # it moved and deformed
