@@ -30,6 +30,7 @@ from exudyn_model.mbs.solve import SolverSettings
 from exudyn_model.report.analysis import summary
 from exudyn_model.report.figures import case_figures
 from exudyn_model.report.summary import case_markdown
+from exudyn_model.system.animation import DEFAULT_FPS, DEFAULT_LENGTH, AnimationSpec
 from exudyn_model.system.options import ModelOptions
 from exudyn_model.system.steady_case import VARIANTS, check_variants, run_variants
 
@@ -51,6 +52,19 @@ def _backlash(text, train):
             raise ValueError(f"--backlash {text!r}: {value.strip()!r} is not a number [m]") from None
         out[name] = check_option("--backlash", v)
     return out[""] if "=" not in text else out
+
+
+def _animation(a, ap, settings):
+    """The AnimationSpec of --animate and its options (None without --animate)."""
+    if not a.animate:
+        given = [o for o, v in (("--animate-window", a.animate_window), ("--animate-fps", a.animate_fps),
+                                ("--animate-scale", a.animate_scale)) if v != ap.get_default(o[2:].replace("-", "_"))]
+        if given:
+            raise ValueError(f"{', '.join(given)} needs --animate")
+        return None
+    spec = AnimationSpec(window=a.animate_window, fps=a.animate_fps, scale=a.animate_scale)
+    spec.check_run(settings.t_end, settings.output_step)
+    return spec
 
 
 def main(argv=None) -> int:
@@ -97,6 +111,17 @@ def main(argv=None) -> int:
                     help="multibody engine to transmission (default: %(default)s)")
     ap.add_argument("--crankshaft", choices=("rigid", "ffrf"), default="rigid",
                     help="crankshaft of the multibody engine (default: %(default)s)")
+    ap.add_argument("--animate", action="store_true",
+                    help="also write a ParaView animation of each run (DIR/<variant>/animation/train.pvd: the shaft "
+                         "meshes deformed and turning, the gears, the bearing forces; docs/paraview.md)")
+    ap.add_argument("--animate-window", type=float, nargs=2, metavar=("T0", "T1"), default=None,
+                    help=f"simulated time window of the animation [s] (default: the last {DEFAULT_LENGTH:g} s)")
+    ap.add_argument("--animate-fps", type=float, default=DEFAULT_FPS,
+                    help="animation frames per simulated second, at most the sample rate "
+                         "(default: %(default)s)")
+    ap.add_argument("--animate-scale", type=float, default=1.0,
+                    help="factor on the displacements and tilts in the frames' geometry (the point data "
+                         "'displacement' stays true size; default: %(default)s)")
     a = ap.parse_args(argv)
     say = (lambda m: None) if a.quiet else (lambda m: print(m, flush=True))
     try:
@@ -119,11 +144,13 @@ def main(argv=None) -> int:
         options = ModelOptions(shafts=a.shafts, engine_model=a.engine, coupling=a.coupling,
                                crankshaft=a.crankshaft, bearing_tilt=a.bearing_tilt, **mesh)
         out = check_out_dir("--out", a.out)
+        animation = _animation(a, ap, settings)
     except (ConfigError, ValueError) as e:
         return fail(e)
     warn_implausible(train)
     try:
-        runs = run_variants(train, options, settings, names, out, say=say, progress=not a.quiet)
+        runs = run_variants(train, options, settings, names, out, say=say, progress=not a.quiet,
+                            animation=animation)
     except (ConfigError, ValueError, RuntimeError, OSError) as e:
         return fail(e)
     if not runs.completed:

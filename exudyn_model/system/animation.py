@@ -48,24 +48,26 @@ class AnimationSpec:
     def __post_init__(self) -> None:
         if isinstance(self.fps, bool) or not (isinstance(self.fps, (int, float)) and math.isfinite(self.fps)
                                               and self.fps > 0):
-            raise ValueError(f"animation fps must be a finite number > 0 (frames per simulated second), "
+            raise ValueError(f"animation fps (--animate-fps) must be a finite number > 0 (frames per simulated second), "
                              f"got {self.fps!r}")
         if isinstance(self.scale, bool) or not (isinstance(self.scale, (int, float)) and math.isfinite(self.scale)
                                                 and self.scale >= 0):
-            raise ValueError(f"animation scale must be a finite number >= 0, got {self.scale!r}")
+            raise ValueError(f"animation scale (--animate-scale) must be a finite number >= 0, got {self.scale!r}")
         if self.window is not None:
             w = tuple(self.window)
             if len(w) != 2 or not all(isinstance(x, (int, float)) and math.isfinite(x) for x in w) \
                     or not 0 <= w[0] < w[1]:
-                raise ValueError(f"animation window must be two times 0 <= T0 < T1 [s], got {self.window!r}")
+                raise ValueError(f"animation window (--animate-window) must be two times 0 <= T0 < T1 [s], "
+                                 f"got {self.window!r}")
             object.__setattr__(self, "window", (float(w[0]), float(w[1])))
 
     def check_run(self, t_end: float, output_step: float) -> None:
         """ValueError unless the window lies in [0, t_end] and fps is at most the sample rate 1/output_step."""
         if self.window is not None and self.window[1] > t_end * (1 + 1e-12):
-            raise ValueError(f"animation window {self.window} s must end by the run's end, t_end = {t_end:g} s")
+            raise ValueError(f"animation window (--animate-window) {self.window} s must end by the run's end, "
+                             f"t_end = {t_end:g} s")
         if self.fps > (1 + 1e-9) / output_step:
-            raise ValueError(f"animation fps {self.fps:g} exceeds the sample rate of the run, "
+            raise ValueError(f"animation fps (--animate-fps) {self.fps:g} exceeds the sample rate of the run, "
                              f"{1 / output_step:g} samples per simulated second")
 
     def frame_indices(self, t: np.ndarray) -> np.ndarray:

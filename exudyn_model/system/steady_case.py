@@ -17,6 +17,7 @@ from typing import Callable
 from exudyn_model.config.params import TrainParams
 from exudyn_model.engine.coupling import describe, two_stage_series, variant_options
 from exudyn_model.mbs.solve import SolverSettings
+from exudyn_model.system.animation import AnimationSpec, add_animation_sensors, write_animation
 from exudyn_model.system.build import build_train
 from exudyn_model.system.options import ModelOptions
 from exudyn_model.system.simulate import run
@@ -73,8 +74,11 @@ def prepare_out(out) -> Path:
 
 
 def run_variants(train: TrainParams, options: ModelOptions, settings: SolverSettings, names, out,
-                 say: Callable[[str], None] = print, progress: bool = True) -> CaseRuns:
-    """Run the variants `names` of the case (module docstring) into folder `out` (prepare_out)."""
+                 say: Callable[[str], None] = print, progress: bool = True,
+                 animation: AnimationSpec | None = None) -> CaseRuns:
+    """Run the variants `names` of the case (module docstring) into folder `out` (prepare_out);
+    animation: also write each run's ParaView animation into ``out/<variant>/animation``
+    (exudyn_model.system.animation; None: no animation sensors, the plain run)."""
     names = check_variants(names)
     out = prepare_out(out)
     runs = CaseRuns()
@@ -91,14 +95,28 @@ def run_variants(train: TrainParams, options: ModelOptions, settings: SolverSett
             say(f"  engine series: T0 = {series.t0:.1f} N m, fit error {100 * series.rel_rms_error:.3f} %")
         model = build_train(train, opts, progress=lambda msg: say("  " + msg),
                             engine_series=series if opts.coupling == "two-stage" else None)
+        if animation is not None:
+            add_animation_sensors(model)
         r = run(model, settings, progress=progress)
         r.meta["engine"] = describe(model)
         r.meta["variant"] = name
         r.save(out / name)
         runs.results[name] = r
+        if animation is not None:
+            _animate(model, r, out / name / "animation", animation, say, name)
         if not r.completed:
             runs.stopped = name  # the caller reports it
             break
         say(f"[{name}] done in {r.meta['wall_time_s']:.1f} s ({r.meta['steps_per_s']:.0f} steps/s)")
     runs.wall_s = time.perf_counter() - t0
     return runs
+
+
+def _animate(model, results, folder, spec, say, name) -> None:
+    say(f"[{name}] writing the ParaView animation ...")
+    try:
+        pvd = write_animation(model, results, folder, spec)
+    except ValueError as e:  # e.g. a run that stopped before the window
+        say(f"[{name}] animation not written: {e}")
+        return
+    say(f"[{name}] animation: {pvd} (docs/paraview.md)")
