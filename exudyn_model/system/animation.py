@@ -48,8 +48,8 @@ class AnimationSpec:
     def __post_init__(self) -> None:
         if isinstance(self.fps, bool) or not (isinstance(self.fps, (int, float)) and math.isfinite(self.fps)
                                               and self.fps > 0):
-            raise ValueError(f"animation fps (--animate-fps) must be a finite number > 0 (frames per simulated second), "
-                             f"got {self.fps!r}")
+            raise ValueError("animation fps (--animate-fps) must be a finite number > 0 (frames per "
+                             f"simulated second), got {self.fps!r}")
         if isinstance(self.scale, bool) or not (isinstance(self.scale, (int, float)) and math.isfinite(self.scale)
                                                 and self.scale >= 0):
             raise ValueError(f"animation scale (--animate-scale) must be a finite number >= 0, got {self.scale!r}")

@@ -163,7 +163,7 @@ def collect_results(model, settings, wall: float, completed: bool, stopped_at: f
     t = ref[:, 0].copy()
     sig = {}
     for key, sn in model.sensors.items():
-        if isinstance(sn, list):  # a group of sensors, one 2-D signal (system.animation: shaft:<name>:q, gear:<name>:q)
+        if isinstance(sn, list):  # a group of sensors, one 2-D signal (system.animation: shaft:<name>:q, ...)
             sig[key] = np.hstack([_resample(t, mbs.GetSensorStoredData(s)) for s in sn])
             continue
         data = _resample(t, mbs.GetSensorStoredData(sn))

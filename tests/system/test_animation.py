@@ -10,8 +10,8 @@ with an XML parser.
 """
 from types import SimpleNamespace
 
-from exudyn.rigidBodyUtilities import RotXYZ2RotationMatrix
 import exudyn as exu
+from exudyn.rigidBodyUtilities import RotXYZ2RotationMatrix
 import meshio
 import numpy as np
 import pytest
