@@ -7,7 +7,7 @@ them. ``write_animation(model, results, out_dir, spec)`` (after the run) writes,
 of ``spec`` (window [t0, t1] [s] of simulated time, ``fps`` frames per simulated second, each
 at the recorded sample nearest to its time):
 
-* ``frames/shaft_<name>_<k>.vtu``: the shaft's FE mesh turned by its spin, its points moved by
+* ``frames/shaft_<name>_<part>_<k>.vtu``: the shaft's FE mesh turned by its spin, its points moved by
   ``scale`` x the displacement, with the point vector ``displacement`` [m] (unscaled);
 * ``frames/gears_<k>.vtu``: every gear as an annulus turned by its angle (cell data ``tooth``,
   ``gear``: its index in ``gears`` of the .pvd's metadata);
@@ -22,6 +22,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 import math
 from pathlib import Path
+import re
 from xml.etree import ElementTree
 from xml.sax.saxutils import quoteattr
 
@@ -160,7 +161,7 @@ def write_animation(model, results, out_dir, spec: AnimationSpec = AnimationSpec
             points = ref + spec.scale * disp
             for seat, ring in shape.rings.items():
                 ring_centres[(name, seat)] = points[ring].mean(axis=0)
-            f = frames_dir / f"shaft_{name}_{k:05d}.vtu"
+            f = frames_dir / f"shaft_{re.sub(r'[^A-Za-z0-9_-]', '_', name)}_{part}_{k:05d}.vtu"
             meshio.write(f, meshio.Mesh(points, [(shape.cell_type, shape.cells)], point_data={"displacement": disp}))
             entries.append((t, part, f"shaft:{name}", f))
         pts = np.vstack([gear_frame(g, q_gear[n][i], spec.scale) for n, g in gears.items()])
