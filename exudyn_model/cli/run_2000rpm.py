@@ -14,6 +14,9 @@ way), --coupling coupled puts the engine into the train behind the flexible
 coupling of the train file's [coupling] section. The average-engine variant of a
 coupled run uses the two-stage multibody engine's mean torque. The choice is
 recorded in each run's metadata.json ("engine").
+
+--animate also writes a ParaView animation of each run into DIR/<variant>/animation
+(exudyn_model.system.animation, docs/paraview.md).
 """
 from __future__ import annotations
 

@@ -151,15 +151,16 @@ def test_the_default_run_records_nothing_more_and_the_same_signals(train, animat
     assert np.array_equal(plain.t, res.t)
 
 
-def test_a_quarter_turn_pulls_the_nonrotating_field_back_to_the_material_points(animated):
-    """v(X) = R(-phi) u(R(phi) X) at phi = 90 deg, where R(phi) X is again a node of the mesh: exact for
-    the seat part, within the Galerkin rotation generator's error (1e-4) for the eigenmodes."""
+@pytest.mark.parametrize("shaft", ["input", "intermediate", "output"])
+@pytest.mark.parametrize("turn", [0.5 * np.pi, np.pi, 2.5 * np.pi])
+def test_a_quarter_turn_pulls_the_nonrotating_field_back_to_the_material_points(animated, shaft, turn):
+    """v(X) = R(-phi) u(R(phi) X) at phi = a multiple of 90 deg, where R(phi) X is again a node of the
+    mesh: exact for the seat part, within the Galerkin rotation generator's error for the eigenmodes
+    (exp(2 pi J) = I to 1e-4; measured 5e-7 to 1.2e-5 of the field)."""
     model, _, _ = animated
-    red = model.reductions["input"]
-    shape = shaft_shape("input", "rotor", red, np.zeros(3))
+    shape = shaft_shape(shaft, "rotor", model.reductions[shaft], np.zeros(3))
     X = shape.nodes
-    R = rotation_z(0.5 * np.pi)
-    dist, perm = cKDTree(X).query(X @ R.T)  # node perm[i] sits where the quarter turn takes node i
+    dist, perm = cKDTree(X).query(X @ rotation_z(turn).T)  # node perm[i] sits where the turn takes node i
     assert np.max(dist) < 1e-9
     rng = np.random.default_rng(1)
     ns = shape.n_seats
@@ -169,18 +170,17 @@ def test_a_quarter_turn_pulls_the_nonrotating_field_back_to_the_material_points(
             q[:6 * ns] = 1e-5 * rng.standard_normal(6 * ns)
         else:
             q[6 * ns:] = 1e-5 * rng.standard_normal(shape.n_coordinates - 6 * ns)
-        phi0 = rotor_spin(shape, q)
+        q[5:6 * ns:6] -= rotor_spin(shape, q)  # a state without rigid spin: its field u is the non-rotating one
+        assert abs(rotor_spin(shape, q)) < 1e-18
+        u = (shape.field @ q).reshape(-1, 3)
         q_turned = q.copy()
-        q_turned[5:6 * ns:6] += 0.5 * np.pi  # the same state, turned a quarter about the axis
-        assert rotor_spin(shape, q_turned) == pytest.approx(phi0 + 0.5 * np.pi, abs=1e-12)
-        q0 = q.copy()
-        q0[5:6 * ns:6] -= phi0  # non-rotating field of the state without its spin
-        u = (shape.field @ q0).reshape(-1, 3)
+        q_turned[5:6 * ns:6] += turn  # the same state, turned about the axis
+        assert rotor_spin(shape, q_turned) == pytest.approx(turn, abs=1e-14)
         _, disp = shaft_frame(shape, q_turned)
-        # disp at material node i = u at the spatial point R(phi) X_i = node perm[i]  (phi0 ~ 1e-6 rad off)
+        # disp at material node i = u at the spatial point R(turn) X_i, which is node perm[i]
         err = np.max(np.abs(disp - u[perm]))
-        tol = 1e-8 if part == "seats" else 2e-4
-        assert err <= tol * np.max(np.abs(u)) + abs(phi0) * np.max(np.abs(u)) * 10, part
+        tol = 1e-11 if part == "seats" else 5e-5
+        assert err <= tol * np.max(np.abs(u)), (part, err / np.max(np.abs(u)))
 
 
 @pytest.mark.parametrize("kind", ["ffrf", "rigid"])
