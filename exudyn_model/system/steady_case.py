@@ -100,6 +100,8 @@ def run_variants(train: TrainParams, options: ModelOptions, settings: SolverSett
         r = run(model, settings, progress=progress)
         r.meta["engine"] = describe(model)
         r.meta["variant"] = name
+        if animation is not None:  # what was asked for; the frames are in out/<variant>/animation
+            r.meta["animation"] = {"window_s": animation.window, "fps": animation.fps, "scale": animation.scale}
         r.save(out / name)
         runs.results[name] = r
         if animation is not None:
