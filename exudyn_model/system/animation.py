@@ -1,9 +1,9 @@
 """A ParaView animation of the running train: a ``.pvd`` time series of VTU frames.
 
 ``add_animation_sensors(model)`` (before the run) adds the sensors an animation needs, recorded
-as 2-D signals: ``shaft:<name>:q`` (a shaft's coordinates, exudyn_model.system.animation_shapes)
-and ``gear:<name>:q`` (the gear node's Rxyz coordinates [m, rad]). Without it a run has none of
-them. ``write_animation(model, results, out_dir, spec)`` (after the run) writes, for every frame
+as 2-D signals ``shaft:<name>:q`` (a shaft's coordinates, exudyn_model.system.animation_shapes);
+the gears sit on their seats (ideal hubs) and are placed by their seat's pose. Without it a run
+has none of them. ``write_animation(model, results, out_dir, spec)`` (after the run) writes, for every frame
 of ``spec`` (window [t0, t1] [s] of simulated time, ``fps`` frames per simulated second, each
 at the recorded sample nearest to its time):
 
@@ -30,7 +30,7 @@ import exudyn as exu
 from exudyn.itemInterface import SensorNode
 import numpy as np
 
-from exudyn_model.system.animation_shapes import gear_frame, gear_shape, shaft_frame, shaft_shape
+from exudyn_model.system.animation_shapes import gear_frame, gear_shape, seat_pose, shaft_frame, shaft_shape
 
 DEFAULT_FPS = 2000.0  # frames per simulated second
 DEFAULT_LENGTH = 0.02  # [s] default window: the last 20 ms of the run
@@ -92,8 +92,8 @@ def _node_sensor(mbs, node, output) -> int:
 
 
 def add_animation_sensors(model) -> None:
-    """Add the sensors of ``shaft:<name>:q`` and ``gear:<name>:q`` to `model` (before the run);
-    each entry of model.sensors is a list of sensors whose columns make up one 2-D signal."""
+    """Add the sensors of ``shaft:<name>:q`` to `model` (before the run); each entry of
+    model.sensors is a list of sensors whose columns make up one 2-D signal."""
     mbs, OV = model.mbs, exu.OutputVariableType
     for name, body in model.shafts.items():
         if body.kind == "rotor":
@@ -107,8 +107,6 @@ def add_animation_sensors(model) -> None:
             if body.kind == "ffrf":
                 sensors.append(_node_sensor(mbs, body.modal_node, OV.Coordinates))
         model.sensors[f"shaft:{name}:q"] = sensors
-    for name, gb in model.gears.items():
-        model.sensors[f"gear:{name}:q"] = [_node_sensor(mbs, gb.node, OV.Coordinates)]
 
 
 def _shapes(model):
@@ -121,7 +119,8 @@ def _shapes(model):
     for g in model.train.gears:
         p = model.gears[g.name].params
         center = model.shafts[g.shaft].seat_positions[g.seat]
-        gears[g.name] = gear_shape(g.name, p.n_teeth, p.hub_bore_radius, p.reference_radius, p.face_width, center)
+        gears[g.name] = (g.shaft, g.seat, gear_shape(g.name, p.n_teeth, p.hub_bore_radius, p.reference_radius,
+                                                     p.face_width, center))
     return shafts, gears
 
 
@@ -145,12 +144,12 @@ def write_animation(model, results, out_dir, spec: AnimationSpec = AnimationSpec
         old.unlink()
     shafts, gears = _shapes(model)
     q_shaft = {n: _signal(results, f"shaft:{n}:q") for n in shafts}
-    q_gear = {n: _signal(results, f"gear:{n}:q") for n in gears}
     forces = {b: np.column_stack([_signal(results, f"bearing:{b}:F{c}") for c in "xyz"]) for b in model.bearings}
-    offsets = np.cumsum([0] + [len(g.points) for g in gears.values()])
-    gear_cells = np.vstack([g.cells + offsets[i] for i, g in enumerate(gears.values())])
-    gear_tooth = np.concatenate([g.tooth for g in gears.values()])
-    gear_index = np.concatenate([np.full(len(g.cells), float(i)) for i, g in enumerate(gears.values())])
+    gear_list = [g for _, _, g in gears.values()]
+    offsets = np.cumsum([0] + [len(g.points) for g in gear_list])
+    gear_cells = np.vstack([g.cells + offsets[i] for i, g in enumerate(gear_list)])
+    gear_tooth = np.concatenate([g.tooth for g in gear_list])
+    gear_index = np.concatenate([np.full(len(g.cells), float(i)) for i, g in enumerate(gear_list)])
     bearing_names = list(model.bearings)
     entries = []
     for k, i in enumerate(spec.frame_indices(results.t)):
@@ -164,7 +163,8 @@ def write_animation(model, results, out_dir, spec: AnimationSpec = AnimationSpec
             f = frames_dir / f"shaft_{re.sub(r'[^A-Za-z0-9_-]', '_', name)}_{part}_{k:05d}.vtu"
             meshio.write(f, meshio.Mesh(points, [(shape.cell_type, shape.cells)], point_data={"displacement": disp}))
             entries.append((t, part, f"shaft:{name}", f))
-        pts = np.vstack([gear_frame(g, q_gear[n][i], spec.scale) for n, g in gears.items()])
+        pts = np.vstack([gear_frame(g, seat_pose(shafts[shaft], q_shaft[shaft][i], seat), spec.scale)
+                         for shaft, seat, g in gears.values()])
         f = frames_dir / f"gears_{k:05d}.vtu"
         meshio.write(f, meshio.Mesh(pts, [("hexahedron", gear_cells)],
                                     cell_data={"tooth": [gear_tooth], "gear": [gear_index]}))

@@ -25,7 +25,8 @@ the displacement [m] from them, per kind:
 
 Gears are annuli from the hub bore to the reference (pitch) radius over the face width, 2 z
 hexahedra around with a cell flag ``tooth`` alternating per half pitch, so that the turning
-shows; a gear's Rxyz coordinates [u, theta_x, theta_y, theta_z] place it (``gear_frame``).
+shows. A gear sits on its seat (an ideal hub), so the seat's pose places it (``seat_pose``: Rxyz
+coordinates [u, theta_x, theta_y, theta_z]; ``gear_frame``).
 The scale factor multiplies the small motions only (displacements, tilts); spins stay exact.
 """
 from __future__ import annotations
@@ -35,6 +36,7 @@ from dataclasses import dataclass
 from exudyn.rigidBodyUtilities import RotXYZ2RotationMatrix
 import numpy as np
 from scipy.linalg import expm
+from scipy.spatial.transform import Rotation
 
 from exudyn_model.shafts.rotor import rotor_matrices, seat_coordinates, spin_vector
 from fem.pipeline import ReducedShaft
@@ -48,7 +50,8 @@ class ShaftShape:
     """What a frame of one shaft needs: kind; nodes X (N, 3) shaft-local [m]; cells and meshio
     cell type; origin [m] (global position of the local origin); field: rotor B T (3N x n), ffrf
     the mode basis (3N x m), rigid None; spin_weights: rotor e^T M / e^T M e; eta_generator: the
-    rotor's J on its eigenmodes; center_of_mass: rigid, local [m]; rings: seat -> ring nodes."""
+    rotor's J on its eigenmodes; center_of_mass: rigid, local [m]; rings: seat -> ring nodes;
+    seat_centers: seat -> local centre [m]."""
 
     name: str
     kind: str
@@ -62,6 +65,7 @@ class ShaftShape:
     eta_generator: np.ndarray | None = None
     center_of_mass: np.ndarray | None = None
     rings: dict | None = None
+    seat_centers: dict | None = None
 
     @property
     def n_coordinates(self) -> int:
@@ -94,7 +98,8 @@ def shaft_shape(name: str, kind: str, reduced: ReducedShaft, origin, mode_basis=
     mesh, cb = reduced.mesh, reduced.model
     common = dict(name=name, kind=kind, nodes=np.asarray(mesh.nodes, float), cells=np.asarray(mesh.elements),
                   cell_type=mesh.meshio_cell_type, origin=np.asarray(origin, float),
-                  rings={s: np.asarray(mesh.node_set(s)) for s in cb.interface_names})
+                  rings={s: np.asarray(mesh.node_set(s)) for s in cb.interface_names},
+                  seat_centers={s: np.array([0.0, 0.0, reduced.geometry.seat(s).z_center]) for s in cb.interface_names})
     if kind == "rigid":
         return ShaftShape(**common, center_of_mass=np.asarray(cb.center_of_mass, float))
     if kind == "ffrf":
@@ -150,6 +155,41 @@ def shaft_frame(shape: ShaftShape, q) -> tuple[np.ndarray, np.ndarray]:
     c = shape.center_of_mass
     ref = shape.origin + c + (X - c) @ A.T
     return ref, np.broadcast_to(p - shape.origin - c, X.shape).copy()
+
+
+def rxyz_angles(A: np.ndarray) -> np.ndarray:
+    """Tait-Bryan x-y-z angles [rad] of a rotation matrix A = Ax Ay Az (inverse of exudyn's
+    RotXYZ2RotationMatrix; theta_z in (-pi, pi])."""
+    return np.array([np.arctan2(-A[1, 2], A[2, 2]), np.arcsin(np.clip(A[0, 2], -1.0, 1.0)),
+                     np.arctan2(-A[0, 1], A[0, 0])])
+
+
+def seat_pose(shape: ShaftShape, q, seat: str) -> np.ndarray:
+    """Rxyz coordinates [u (3) from the seat's reference centre [m], theta_x, theta_y, theta_z [rad]] of
+    the rigid seat `seat` at the shaft's coordinates q: the pose of a gear on it (an ideal hub).
+    Rotor: the seat's own coordinates (the gear sits on the seat node). FFRF: the ring's rigid motion
+    (t, theta) fitted to Psi q at its nodes (exact: the ring is rigid in every mode), placed by the
+    frame, x_c = p + A (c + t), rotation A R(theta). Rigid: x_c = p + A (c - c_m), rotation A."""
+    q = _check_q(shape, q)
+    if seat not in shape.rings:
+        raise KeyError(f"shaft {shape.name!r} has no seat {seat!r} (seats: {list(shape.rings)})")
+    c = shape.seat_centers[seat]
+    if shape.kind == "rotor":
+        j = list(shape.rings).index(seat)
+        return q[6 * j:6 * j + 6].copy()
+    p, A = q[:3], q[3:12].reshape(3, 3)
+    if shape.kind == "ffrf":
+        ring = shape.rings[seat]
+        w = (shape.field[(3 * ring[:, None] + np.arange(3)).ravel()] @ q[12:]).reshape(-1, 3)
+        r = shape.nodes[ring] - c
+        rows = np.zeros((len(ring), 3, 6))
+        rows[:, :, :3] = np.eye(3)
+        rows[:, :, 3:] = -np.array([[[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]] for x, y, z in r])  # -r x
+        sol = np.linalg.lstsq(rows.reshape(-1, 6), w.ravel(), rcond=None)[0]
+        centre, R = p + A @ (c + sol[:3]), A @ Rotation.from_rotvec(sol[3:]).as_matrix()
+    else:
+        centre, R = p + A @ (c - shape.center_of_mass), A
+    return np.concatenate([centre - shape.origin - c, rxyz_angles(R)])
 
 
 @dataclass(frozen=True, eq=False)

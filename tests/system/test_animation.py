@@ -11,6 +11,7 @@ with an XML parser.
 from types import SimpleNamespace
 
 import exudyn as exu
+from exudyn.itemInterface import SensorNode
 from exudyn.rigidBodyUtilities import RotXYZ2RotationMatrix
 import meshio
 import numpy as np
@@ -18,11 +19,13 @@ import pytest
 from scipy.spatial import cKDTree
 
 from exudyn_model.config.params import load_train
+from exudyn_model.config.parts import gear_params
+from exudyn_model.gears.hub import add_gear
 from exudyn_model.mbs.solve import SolverSettings, exudyn_settings
 from exudyn_model.shafts.body import add_shaft
 from exudyn_model.shafts.reduce import reduce_train_shaft
 from exudyn_model.system.animation import AnimationSpec, add_animation_sensors, read_pvd, write_animation
-from exudyn_model.system.animation_shapes import rotation_z, rotor_spin, shaft_frame, shaft_shape
+from exudyn_model.system.animation_shapes import rotation_z, rotor_spin, seat_pose, shaft_frame, shaft_shape
 from exudyn_model.system.build import build_train
 from exudyn_model.system.options import ModelOptions
 from exudyn_model.system.simulate import run
@@ -36,11 +39,20 @@ def train():
     return load_train()
 
 
+def _gear_node_sensors(model):
+    """The test's own record of each gear node's Rxyz coordinates (the reference of the gear frames)."""
+    OV = exu.OutputVariableType
+    return {name: model.mbs.AddSensor(SensorNode(nodeNumber=gb.node, outputVariableType=OV.Coordinates,
+                                                 storeInternal=True)) for name, gb in model.gears.items()}
+
+
 @pytest.fixture(scope="module")
 def animated(train, tmp_path_factory):
     model = build_train(train, ModelOptions(shafts="rotor"))
     add_animation_sensors(model)
+    gear_sensors = _gear_node_sensors(model)
     res = run(model, SolverSettings(t_end=T_END), progress=False)
+    model.gear_record = {g: np.array(model.mbs.GetSensorStoredData(sn)) for g, sn in gear_sensors.items()}
     pvd = write_animation(model, res, tmp_path_factory.mktemp("anim"), SPEC)
     return model, res, pvd
 
@@ -107,25 +119,23 @@ def test_seat_ring_moves_by_the_recorded_seat_coordinates(animated, shaft):
 
 
 def test_each_gear_turns_by_its_recorded_angle(animated):
+    """Every frame: each gear's centre and angle in the file are those of the gear node's own record."""
     model, res, pvd = animated
-    frames = _frames(pvd)
-    t = max(frames)
-    i = int(np.argmin(np.abs(res.t - t)))
-    m = meshio.read(frames[t]["gears"])
-    gear_of_cell = m.cell_data["gear"][0]
-    cells = m.cells[0].data
-    for k, g in enumerate(model.train.gears):
-        q = res[f"gear:{g.name}:q"][i]
-        # Exudyn's rotation matrix of the gear node at the end of the run = the one of the recorded angles
-        if i == len(res.t) - 1:
-            A = np.array(model.mbs.GetNodeOutput(model.gears[g.name].node, exu.OutputVariableType.RotationMatrix))
-            assert np.allclose(A.reshape(3, 3), RotXYZ2RotationMatrix(q[3:]), atol=1e-12)
-        first = cells[np.flatnonzero(gear_of_cell == k)[0]]  # nodes 0, 4: inner radius, angle 0, both faces
-        centre = model.shafts[g.shaft].seat_positions[g.seat] + q[:3]
-        d = 0.5 * (m.points[first[0]] + m.points[first[4]]) - centre  # mid-plane: the tilts act in second order
-        angle = np.arctan2(d[1], d[0])
-        assert abs(np.angle(np.exp(1j * (angle - q[5])))) < 1e-6, g.name
-        assert abs(q[5]) > 0.1  # it did turn (0.4-1.9 rad in 4 ms)
+    for t, files in _frames(pvd).items():
+        m = meshio.read(files["gears"])
+        gear_of_cell = m.cell_data["gear"][0]
+        cells = m.cells[0].data
+        for k, g in enumerate(model.train.gears):
+            rec = model.gear_record[g.name]
+            q = rec[int(np.argmin(np.abs(rec[:, 0] - t))), 1:]
+            first = cells[np.flatnonzero(gear_of_cell == k)[0]]  # nodes 0, 4: inner radius, angle 0, both faces
+            centre = model.shafts[g.shaft].seat_positions[g.seat] + q[:3]
+            mid = 0.5 * (m.points[first[0]] + m.points[first[4]])  # mid-plane: the tilts act in second order
+            assert abs(np.linalg.norm(mid - centre) - model.gears[g.name].params.hub_bore_radius) < 1e-9, g.name
+            d = mid - centre
+            angle = np.arctan2(d[1], d[0])
+            assert abs(np.angle(np.exp(1j * (angle - q[5])))) < 1e-6, (t, g.name)
+    assert min(abs(model.gear_record[g.name][-1, 6]) for g in model.train.gears) > 0.1  # they turned
 
 
 def test_bearing_points_carry_the_recorded_forces(animated):
@@ -145,7 +155,7 @@ def test_the_default_run_records_nothing_more_and_the_same_signals(train, animat
     model, res, _ = animated
     plain = run(build_train(train, ModelOptions(shafts="rotor")), SolverSettings(t_end=T_END), progress=False)
     extra = set(res.signals) - set(plain.signals)
-    assert extra == {f"shaft:{s.name}:q" for s in train.shafts} | {f"gear:{g.name}:q" for g in train.gears}
+    assert extra == {f"shaft:{s.name}:q" for s in train.shafts}
     for k, v in plain.signals.items():
         assert np.array_equal(v, res[k]), k
     assert np.array_equal(plain.t, res.t)
@@ -185,13 +195,16 @@ def test_a_quarter_turn_pulls_the_nonrotating_field_back_to_the_material_points(
 
 @pytest.mark.parametrize("kind", ["ffrf", "rigid"])
 def test_ffrf_and_rigid_frames_put_the_nodes_where_exudyn_has_them(train, kind):
-    """A free spinning input shaft with initial modal velocities: the frame's node positions (from the
-    animation sensors) equal Exudyn's own output for the body's mesh nodes / body points."""
+    """A free spinning input shaft with its gear (ideal hub) and initial modal velocities: the frame's node
+    positions (from the animation sensors) equal Exudyn's own output for the body's mesh nodes / body
+    points, and the seat pose that places the gear is the gear node's own (Rxyz) coordinates."""
     red = reduce_train_shaft(train, "input", with_ffrf=kind == "ffrf")
     origin = _origin(train, "input")
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
     body = add_shaft(mbs, red, origin, kind=kind, omega=200.0)
+    gear = next(g for g in train.gears if g.shaft == "input")
+    gb = add_gear(mbs, body, gear.seat, gear_params(train, gear.name), 200.0, [0.0, 0.0, 0.0])
     if kind == "ffrf":
         n = red.model.n_modes
         mbs.SetNodeParameter(body.modal_node, "initialCoordinates_t", list(0.05 * np.sin(np.arange(n) + 1.0)))
@@ -215,3 +228,9 @@ def test_ffrf_and_rigid_frames_put_the_nodes_where_exudyn_has_them(train, kind):
                                         localPosition=list(shape.nodes[k] - shape.center_of_mass))
         assert np.allclose(ref[k] + disp[k], x, rtol=0, atol=1e-12), k
     assert np.max(np.linalg.norm(disp, axis=1)) > 1e-7  # it moved and deformed
+    pose = seat_pose(shape, q, gear.seat)
+    exact = np.array(mbs.GetNodeOutput(gb.node, OV.Coordinates))
+    assert np.allclose(pose[:3], exact[:3], rtol=0, atol=1e-10)
+    assert np.allclose(pose[3:5], exact[3:5], rtol=0, atol=1e-9)
+    assert abs(np.angle(np.exp(1j * (pose[5] - exact[5])))) < 1e-9
+    assert np.max(np.abs(exact[:5])) > 1e-6  # the seat moved and tilted

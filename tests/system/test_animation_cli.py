@@ -31,5 +31,5 @@ def test_animate_writes_the_window_at_the_frame_rate(tmp_path, load_case):
     assert times == pytest.approx([0.010, 0.011, 0.012, 0.013, 0.014, 0.015], abs=1e-9)
     assert all(e["file"].exists() for e in entries)
     r = TrainResults.load(tmp_path / "baseline")  # the 2-D signals are stored and read back
-    assert r["shaft:input:q"].shape == (len(r.t), 12) and r["gear:G33:q"].shape == (len(r.t), 6)
+    assert r["shaft:input:q"].shape == (len(r.t), 12)
     assert r.meta["animation"] == {"window_s": [0.01, 0.015], "fps": 1000.0, "scale": 1.0}
