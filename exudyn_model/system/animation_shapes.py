@@ -99,7 +99,8 @@ def shaft_shape(name: str, kind: str, reduced: ReducedShaft, origin, mode_basis=
     common = dict(name=name, kind=kind, nodes=np.asarray(mesh.nodes, float), cells=np.asarray(mesh.elements),
                   cell_type=mesh.meshio_cell_type, origin=np.asarray(origin, float),
                   rings={s: np.asarray(mesh.node_set(s)) for s in cb.interface_names},
-                  seat_centers={s: np.array([0.0, 0.0, reduced.geometry.seat(s).z_center]) for s in cb.interface_names})
+                  seat_centers={s: np.array([0.0, 0.0, reduced.geometry.seat(s).z_center])
+                                for s in cb.interface_names})
     if kind == "rigid":
         return ShaftShape(**common, center_of_mass=np.asarray(cb.center_of_mass, float))
     if kind == "ffrf":
