@@ -18,6 +18,7 @@ from exudyn_model.config.params import TrainParams
 from exudyn_model.engine.coupling import describe, two_stage_series, variant_options
 from exudyn_model.mbs.progress import as_reporter
 from exudyn_model.mbs.solve import SolverSettings
+from exudyn_model.system.animation import AnimationSpec, add_animation_sensors, write_animation
 from exudyn_model.system.build import build_train
 from exudyn_model.system.options import ModelOptions
 from exudyn_model.system.simulate import run
@@ -74,10 +75,13 @@ def prepare_out(out) -> Path:
 
 
 def run_variants(train: TrainParams, options: ModelOptions, settings: SolverSettings, names, out,
-                 say: Callable[[str], None] = print, progress=True) -> CaseRuns:
+                 say: Callable[[str], None] = print, progress=True,
+                 animation: AnimationSpec | None = None) -> CaseRuns:
     """Run the variants `names` of the case (module docstring) into folder `out` (prepare_out). progress: a
     ``mbs.progress.Reporter`` (its messages, a bar or sparse lines per reduction, preload and run, an overall
-    ETA), or True / False: a new one whose messages go to `say`."""
+    ETA), or True / False: a new one whose messages go to `say`; animation: also write each run's ParaView
+    animation into ``out/<variant>/animation`` (exudyn_model.system.animation; None: no animation sensors, the
+    plain run)."""
     names = check_variants(names)
     out = prepare_out(out)
     rep = as_reporter(progress, say)
@@ -98,14 +102,30 @@ def run_variants(train: TrainParams, options: ModelOptions, settings: SolverSett
                 step.say(f"  engine series: T0 = {series.t0:.1f} N m, fit error {100 * series.rel_rms_error:.3f} %")
             model = build_train(train, opts, progress=step.child("  "),
                                 engine_series=series if opts.coupling == "two-stage" else None)
+            if animation is not None:
+                add_animation_sensors(model)
             r = run(model, settings, progress=step)
             r.meta["engine"] = describe(model)
             r.meta["variant"] = name
+            if animation is not None:  # what was asked for; the frames are in out/<variant>/animation
+                r.meta["animation"] = {"window_s": animation.window, "fps": animation.fps, "scale": animation.scale}
             r.save(out / name)
             runs.results[name] = r
+            if animation is not None:
+                _animate(model, r, out / name / "animation", animation, rep.say, name)
             if not r.completed:
                 runs.stopped = name  # the caller reports it
                 break
             step.say(f"done in {r.meta['wall_time_s']:.1f} s ({r.meta['steps_per_s']:.0f} steps/s)")
     runs.wall_s = time.perf_counter() - t0
     return runs
+
+
+def _animate(model, results, folder, spec, say, name) -> None:
+    say(f"[{name}] writing the ParaView animation ...")
+    try:
+        pvd = write_animation(model, results, folder, spec)
+    except ValueError as e:  # e.g. a run that stopped before the window
+        say(f"[{name}] animation not written: {e}")
+        return
+    say(f"[{name}] animation: {pvd} (docs/paraview.md)")
