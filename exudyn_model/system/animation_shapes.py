@@ -33,10 +33,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from exudyn.rigidBodyUtilities import RotXYZ2RotationMatrix
+from exudyn.rigidBodyUtilities import RotXYZ2RotationMatrix, RotationVector2RotationMatrix
 import numpy as np
 from scipy.linalg import expm
-from scipy.spatial.transform import Rotation
 
 from exudyn_model.shafts.rotor import rotor_matrices, seat_coordinates, spin_vector
 from fem.pipeline import ReducedShaft
@@ -187,7 +186,7 @@ def seat_pose(shape: ShaftShape, q, seat: str) -> np.ndarray:
         rows[:, :, :3] = np.eye(3)
         rows[:, :, 3:] = -np.array([[[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]] for x, y, z in r])  # -r x
         sol = np.linalg.lstsq(rows.reshape(-1, 6), w.ravel(), rcond=None)[0]
-        centre, R = p + A @ (c + sol[:3]), A @ Rotation.from_rotvec(sol[3:]).as_matrix()
+        centre, R = p + A @ (c + sol[:3]), A @ np.asarray(RotationVector2RotationMatrix(sol[3:]))
     else:
         centre, R = p + A @ (c - shape.center_of_mass), A
     return np.concatenate([centre - shape.origin - c, rxyz_angles(R)])
