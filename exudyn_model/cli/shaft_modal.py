@@ -17,7 +17,7 @@ from pathlib import Path
 import time
 from typing import Callable
 
-from exudyn_model.cli.common import fail
+from exudyn_model.cli.common import fail, warn_implausible
 from exudyn_model.config.run_limits import check_option, check_out_dir
 from exudyn_model.config.shaft_file import load_shafts
 from exudyn_model.mbs.progress import Reporter
@@ -69,8 +69,7 @@ def shaft_report(a: argparse.Namespace, write_body: Callable, say: Callable[[str
         out = check_out_dir("--out", a.out)
     except ValueError as e:  # ConfigError included
         return fail(e)
-    for note in shafts.implausible:
-        say(f"warning: {note}")
+    warn_implausible(shafts)  # stderr, also with --quiet
     Path(out).mkdir(parents=True, exist_ok=True)
     support = f"{k:.3g} N/m radial (the first also axial)"
     md = [f"# Modal report: {shafts.title or a.shaft}", "", f"Source: {shafts.source} (a shaft file, no train). "
