@@ -13,6 +13,11 @@ markers use two opposite nodes of the four, which is just as exact (the
 midpoint of a rigidly moving diameter is the ring centre). Floating frame of an
 FFRF body: "mean_axis" (default) or "interface" (exudyn_model.shafts.ffrf;
 Euler-parameter frame nodes, docs/performance.md).
+
+FFRF seat markers (``ffrf_markers``): "seat" (default) puts them on massless seat nodes
+appended to the FFRF basis (exudyn_model.shafts.ffrf.seat_node_rows: the centre for the
+position marker, three points at 120 deg on the ring circle for the rigid marker; exact
+for RBE2 rings, fewer marker nodes); "ring" uses the ring's own mesh nodes as above.
 """
 from __future__ import annotations
 
@@ -23,14 +28,16 @@ from exudyn.utilities import RigidBodyInertia
 import numpy as np
 
 from exudyn_model.shafts.base import SHAFT_BODY_KINDS, ShaftBody, ring_quadrant_nodes
-from exudyn_model.shafts.ffrf import FFRF_FRAMES, ffrf_arrays, ffrf_interface
+from exudyn_model.shafts.ffrf import FFRF_FRAMES, ffrf_arrays, ffrf_interface, seat_node_rows, with_seat_nodes
 from exudyn_model.shafts.rotor import add_rotor_shaft
 from fem.pipeline import ReducedShaft
+
+FFRF_MARKERS = ("seat", "ring")
 
 
 def add_shaft(mbs, reduced: ReducedShaft, origin, *, kind: str = "ffrf", omega: float = 0.0,
               stiffness_scale: float = 1.0, stiffness_damping: float = 3e-6, gravity=(0.0, 0.0, 0.0),
-              frame: str = "mean_axis") -> ShaftBody:
+              frame: str = "mean_axis", ffrf_markers: str = "seat") -> ShaftBody:
     """Add one shaft to `mbs`.
 
     origin: global position of the shaft's local origin (axis along global z)
@@ -40,7 +47,8 @@ def add_shaft(mbs, reduced: ReducedShaft, origin, *, kind: str = "ffrf", omega: 
     modal coordinates (zeta = beta omega_n / 2; 3e-6 s gives 1 % at 1 kHz);
     frame: FFRF floating frame, "mean_axis" (default, fast) or "interface"
     (the first seat, as in Exudyn's Craig-Bampton examples; see the module
-    docstring).
+    docstring); ffrf_markers: FFRF seat markers on massless seat nodes ("seat", default)
+    or on the ring's mesh nodes ("ring"; module docstring).
     """
     if kind not in SHAFT_BODY_KINDS:
         raise ValueError(f"kind must be one of {SHAFT_BODY_KINDS}, got {kind!r}")
@@ -51,6 +59,8 @@ def add_shaft(mbs, reduced: ReducedShaft, origin, *, kind: str = "ffrf", omega: 
                                stiffness_damping=stiffness_damping, gravity=gravity)
     if frame not in FFRF_FRAMES:
         raise ValueError(f"frame must be one of {FFRF_FRAMES}, got {frame!r}")
+    if ffrf_markers not in FFRF_MARKERS:
+        raise ValueError(f"ffrf_markers must be one of {FFRF_MARKERS}, got {ffrf_markers!r}")
     geom, cb, mesh = reduced.geometry, reduced.model, reduced.mesh
     origin = np.asarray(origin, float)
     w = [0.0, 0.0, float(omega)]
@@ -64,18 +74,22 @@ def add_shaft(mbs, reduced: ReducedShaft, origin, *, kind: str = "ffrf", omega: 
                      polar_inertia=float(cb.inertia[2, 2]))
     if kind == "ffrf":
         arrays = ffrf_arrays(reduced, frame)
+        mode_basis = np.asarray(arrays["modeBasis"])
+        marker_nodes = {s: ([int(i) for i in quads[s]], [int(quads[s][0]), int(quads[s][2])]) for s in seats}
+        if ffrf_markers == "seat":
+            arrays, marker_nodes = _seat_nodes(arrays, mesh, geom, seats, quads)
         cms = ffrf_interface(arrays, stiffness_scale)
         d = cms.AddObjectFFRFreducedOrder(mbs, positionRef=list(origin), initialVelocity=[0.0, 0.0, 0.0],
                                           initialAngularVelocity=w, stiffnessProportionalDamping=stiffness_damping,
                                           gravity=list(gravity), name=geom.name)
         body.body, body.frame_node, body.modal_node = d["oFFRFreducedOrder"], d["nRigidBody"], d["nGenericODE2"]
-        body.frame, body.mode_basis = frame, np.asarray(arrays["modeBasis"])
+        body.frame, body.mode_basis = frame, mode_basis
         for s in seats:
-            q = [int(i) for i in quads[s]]
+            rigid, position = marker_nodes[s]
             body.seat_markers[s] = mbs.AddMarker(MarkerSuperElementRigid(
-                bodyNumber=body.body, meshNodeNumbers=q, weightingFactors=[0.25] * 4))
+                bodyNumber=body.body, meshNodeNumbers=rigid, weightingFactors=[1.0 / len(rigid)] * len(rigid)))
             body.seat_position_markers[s] = mbs.AddMarker(MarkerSuperElementPosition(
-                bodyNumber=body.body, meshNodeNumbers=[q[0], q[2]], weightingFactors=[0.5, 0.5]))
+                bodyNumber=body.body, meshNodeNumbers=position, weightingFactors=[1.0 / len(position)] * len(position)))
     else:
         com = cb.center_of_mass
         J_com = cb.inertia - cb.mass * (np.dot(com, com) * np.eye(3) - np.outer(com, com))
@@ -93,3 +107,21 @@ def add_shaft(mbs, reduced: ReducedShaft, origin, *, kind: str = "ffrf", omega: 
         body.seat_positions[s] = origin + np.array([0.0, 0.0, geom.seat(s).z_center])
         body.seat_mesh_nodes[s] = quads[s]
     return body
+
+
+def _seat_nodes(arrays, mesh, geom, seats, quads):
+    """FFRF arrays with the massless seat nodes of every seat appended (module docstring)
+    and seat -> (rigid-marker nodes, position-marker nodes)."""
+    rows, points, picks = [], [], {}
+    n = len(mesh.nodes)
+    basis = np.asarray(arrays["modeBasis"], float)[: 3 * n]
+    for s in seats:
+        c = np.array([0.0, 0.0, geom.seat(s).z_center])
+        r = float(np.mean(np.linalg.norm(mesh.nodes[quads[s]][:, :2], axis=1)))
+        pts = [c] + [c + r * np.array([np.cos(a), np.sin(a), 0.0]) for a in (0.0, 2 * np.pi / 3, 4 * np.pi / 3)]
+        rows.append(seat_node_rows(basis, mesh.nodes, mesh.node_set(s), c, pts))
+        k = n + len(points)
+        picks[s] = ([k + 1, k + 2, k + 3], [k])
+        points.extend(pts)
+    out, _ = with_seat_nodes(arrays, np.vstack(rows), np.array(points))
+    return out, picks

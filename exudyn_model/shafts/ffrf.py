@@ -11,6 +11,15 @@ mass-orthogonal to the rigid-body modes Phi, Psi - Phi (Phi^T M Phi)^-1 Phi^T M 
 the same model, but the frame-mode mass coupling vanishes and the Newton Jacobian
 of a spinning body stays valid much longer. ``frame = "interface"`` keeps the
 basis as reduced (the frame on the first seat, as Exudyn's Craig-Bampton examples).
+
+Seat nodes (:func:`seat_node_rows`): an RBE2 seat ring moves rigidly in every mode, so
+points rigidly attached to it (the seat centre, three points at 120 deg on the ring
+circle) have exact mode-basis rows u = t + theta x (p - c), with (t, theta) the ring's
+rigid motion per mode (least squares over the ring nodes, exact for a rigid ring). They
+are appended to the FFRF object's basis as massless nodes (no mass, no stiffness: the
+mass-weighted arrays do not change), so a seat's position marker reads one node and its
+rigid marker three instead of two and four mesh nodes; Exudyn's marker cost grows with
+the number of marker nodes (docs/performance.md, issue 13).
 """
 from __future__ import annotations
 
@@ -102,6 +111,47 @@ def ffrf_arrays(reduced: ReducedShaft, frame: str = "mean_axis") -> dict[str, np
     M = assemble_mass(reduced.mesh, reduced.geometry.material.density)
     return exudyn_arrays(reduced.mesh.nodes, None, M, np.asarray(reduced.model.mode_basis),
                          stiffness_reduced=reduced.model.stiffness_reduced)
+
+
+RING_RIGIDITY_TOLERANCE = 1e-8  # relative residual of the rigid-ring fit (an RBE2 ring: ~1e-15)
+
+
+def _skew(d: np.ndarray) -> np.ndarray:
+    """The cross-product matrix of d: skew(d) @ x = d x x."""
+    return np.array([[0.0, -d[2], d[1]], [d[2], 0.0, -d[0]], [-d[1], d[0], 0.0]])
+
+
+def seat_node_rows(basis: np.ndarray, nodes: np.ndarray, ring: np.ndarray, center, points) -> np.ndarray:
+    """Mode-basis rows (3k x m) of the points `points` (k x 3, local [m]) rigidly attached
+    to the seat ring `ring` (node indices) about `center` (module docstring): per mode the
+    ring's rigid motion u_i = t + theta x (x_i - c) is fitted over the ring nodes and
+    evaluated at the points. Raises ValueError if the ring does not move rigidly in the
+    basis (relative residual above RING_RIGIDITY_TOLERANCE)."""
+    ring = np.asarray(ring, int)
+    c = np.asarray(center, float)
+    basis = np.asarray(basis, float)
+    A = np.vstack([np.hstack([np.eye(3), -_skew(nodes[i] - c)]) for i in ring])
+    U = basis.reshape(-1, 3, basis.shape[1])[ring].reshape(3 * len(ring), -1)
+    X, *_ = np.linalg.lstsq(A, U, rcond=None)
+    resid = np.linalg.norm(A @ X - U) / max(np.linalg.norm(U), 1e-300)
+    if resid > RING_RIGIDITY_TOLERANCE:
+        raise ValueError(f"seat ring does not move rigidly in the mode basis (relative residual {resid:.2e}): "
+                         "seat nodes need RBE2 seat interfaces")
+    return np.vstack([np.hstack([np.eye(3), -_skew(np.asarray(p, float) - c)]) @ X for p in points])
+
+
+def with_seat_nodes(arrays, rows: np.ndarray, positions: np.ndarray) -> tuple[dict, int]:
+    """FFRF arrays with massless nodes appended: `rows` (3k x m) to the mode basis,
+    `positions` (k x 3) to the reference positions; returns (arrays, index of the first
+    new node). The mass-weighted arrays are unchanged (the nodes carry no mass)."""
+    out = dict(arrays)
+    n0 = len(np.asarray(arrays["xRef"])) // 3
+    out["modeBasis"] = np.vstack([np.asarray(arrays["modeBasis"], float), np.asarray(rows, float)])
+    out["xRef"] = np.concatenate([np.asarray(arrays["xRef"], float), np.asarray(positions, float).ravel()])
+    info = np.array(arrays["infoList"], dtype=np.int64)
+    info[1] = len(out["xRef"]) // 3  # number of nodes
+    out["infoList"] = info
+    return out, n0
 
 
 def ffrf_interface(arrays, stiffness_scale: float = 1.0, node_type: str = "ep") -> ObjectFFRFreducedOrderInterface:
