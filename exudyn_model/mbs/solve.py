@@ -25,6 +25,11 @@ import numpy as np
 from exudyn_model.mbs.stepping import step_updater
 
 
+LINEAR_SOLVERS = ("auto", "dense", "sparse")
+# object types for which "auto" picks the sparse solver (docs/performance.md, "FFRF speed")
+SPARSE_OBJECT_TYPES = ("FFRFreducedOrder",)
+
+
 @dataclass(frozen=True)
 class SolverSettings:
     """t_end [s] > 0; step [s] > 0; spectral_radius in [0, 1];
@@ -37,7 +42,13 @@ class SolverSettings:
     relative_tolerance: Exudyn's residual reduction per step (the absolute one
     never governs here); the default 1e-5 is what the multibody engine needs,
     1e-4 suits studies of the train with the analytic engine (the trade-off
-    is measured in docs/performance.md, section 0)."""
+    is measured in docs/performance.md, section 0).
+
+    linear_solver: the Newton matrix's solver, one of LINEAR_SOLVERS: "dense"
+    (Exudyn's EXUdense: names the equation of a singular Jacobian), "sparse"
+    (EigenSparse), "auto" (default: sparse for a system with an
+    ObjectFFRFreducedOrder, where it was measured to win, dense otherwise;
+    docs/performance.md, "FFRF speed")."""
 
     t_end: float = 0.2
     step: float = 1e-5
@@ -46,8 +57,11 @@ class SolverSettings:
     absolute_tolerance: float = 1e-3
     output_step: float = 2e-5
     adaptive_step: bool = False
+    linear_solver: str = "auto"
 
     def __post_init__(self) -> None:
+        if self.linear_solver not in LINEAR_SOLVERS:
+            raise ValueError(f"solver linear_solver must be one of {LINEAR_SOLVERS}, got {self.linear_solver!r}")
         for k in ("t_end", "step", "relative_tolerance", "absolute_tolerance", "output_step"):
             v = getattr(self, k)
             if not (isinstance(v, (int, float)) and v > 0 and np.isfinite(v)):
@@ -64,13 +78,25 @@ class SolverSettings:
         return int(round(self.t_end / self.step))
 
 
-def exudyn_settings(settings: SolverSettings):
+def linear_solver_type(settings: SolverSettings, mbs=None):
+    """Exudyn's LinearSolverType for `settings.linear_solver`; "auto" reads the object types
+    of `mbs` (None: dense)."""
+    choice = settings.linear_solver
+    if choice == "auto":
+        sparse = mbs is not None and any(str(mbs.GetObject(i)["objectType"]) in SPARSE_OBJECT_TYPES
+                                         for i in range(mbs.systemData.NumberOfObjects()))
+        choice = "sparse" if sparse else "dense"
+    return exu.LinearSolverType.EigenSparse if choice == "sparse" else exu.LinearSolverType.EXUdense
+
+
+def exudyn_settings(settings: SolverSettings, mbs=None):
     """Exudyn SimulationSettings for `settings`. Modified Newton refreshes its
     Jacobian as soon as an iteration contracts the residual by less than
     10 x (modifiedNewtonContractivity 0.1 instead of Exudyn's 0.5): with
     mean-axis FFRF shafts the Jacobian ages by ~omega*h per step, and a
     refresh every ~20 steps costs less than the extra iterations of an old
-    one (measured in docs/performance.md)."""
+    one (measured in docs/performance.md). The linear solver follows
+    ``settings.linear_solver`` (:func:`linear_solver_type`; "auto" needs `mbs`)."""
     ss = exu.SimulationSettings()
     ti = ss.timeIntegration
     ti.endTime = settings.t_end
@@ -88,7 +114,7 @@ def exudyn_settings(settings: SolverSettings):
     ss.displayStatistics = False
     ss.displayComputationTime = False
     ti.newton.numericalDifferentiation.jacobianConnectorDerivative = False
-    ss.linearSolver.solverType = exu.LinearSolverType.EXUdense
+    ss.linearSolver.solverType = linear_solver_type(settings, mbs)
     ss.parallel.numberOfThreads = 1
     return ss
 
@@ -182,7 +208,7 @@ def stop_on_signals(mbs):
 def solve_dynamic(mbs, settings: SolverSettings, tracker: Progress) -> SolveOutcome:
     """Time integration of an assembled system; failures, SIGINT and SIGTERM are caught and
     reported (the results up to the last completed step are kept)."""
-    ss = exudyn_settings(settings)
+    ss = exudyn_settings(settings, mbs)
     t0 = time.perf_counter()
     message, ok = "", True
     try:
