@@ -33,6 +33,11 @@ from exudyn_model.shafts.rotor import add_rotor_shaft
 from fem.pipeline import ReducedShaft
 
 FFRF_MARKERS = ("seat", "ring")
+# Exudyn's MarkerSuperElementRigid.rotationsExponentialMap for the FFRF seat markers: 1 = exponential map
+# for the rotation, linear angular velocity (Exudyn's default 2 adds the tangent map to the angular
+# velocity; the seat's modal rotations are <= 1e-4 rad, and the mesh forces agree to 0.01 N of 24 kN
+# RMS; 0, the linearized rotation matrix, is 12 N off); docs/performance.md, "FFRF speed"
+SEAT_MARKER_EXPONENTIAL_MAP = 1
 
 
 def add_shaft(mbs, reduced: ReducedShaft, origin, *, kind: str = "ffrf", omega: float = 0.0,
@@ -87,7 +92,8 @@ def add_shaft(mbs, reduced: ReducedShaft, origin, *, kind: str = "ffrf", omega: 
         for s in seats:
             rigid, position = marker_nodes[s]
             body.seat_markers[s] = mbs.AddMarker(MarkerSuperElementRigid(
-                bodyNumber=body.body, meshNodeNumbers=rigid, weightingFactors=[1.0 / len(rigid)] * len(rigid)))
+                bodyNumber=body.body, meshNodeNumbers=rigid, weightingFactors=[1.0 / len(rigid)] * len(rigid),
+                rotationsExponentialMap=SEAT_MARKER_EXPONENTIAL_MAP))
             body.seat_position_markers[s] = mbs.AddMarker(MarkerSuperElementPosition(
                 bodyNumber=body.body, meshNodeNumbers=position, weightingFactors=[1.0 / len(position)] * len(position)))
     else:

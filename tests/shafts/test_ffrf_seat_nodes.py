@@ -12,6 +12,7 @@ import pytest
 
 from exudyn_model.config.params import load_train
 from exudyn_model.mbs.solve import SolverSettings
+from exudyn_model.shafts import body
 from exudyn_model.shafts.base import ring_quadrant_nodes
 from exudyn_model.shafts.ffrf import ffrf_arrays, seat_node_rows, with_seat_nodes
 from exudyn_model.shafts.reduce import reduce_train_shaft
@@ -63,21 +64,22 @@ def test_with_seat_nodes_appends_massless_nodes_only(shaft):
         assert np.array_equal(out[k], a[k])
 
 
-def _mesh_forces(markers, t_end=2e-3):
-    add = build.add_shaft
-    build.add_shaft = functools.partial(add, ffrf_markers=markers)
-    try:
-        model = build.build_train(load_train(), ModelOptions(shafts="ffrf"))
-    finally:
-        build.add_shaft = add
+def _mesh_forces(markers, exponential_map, monkeypatch, t_end=2e-3):
+    monkeypatch.setattr(build, "add_shaft", functools.partial(build.add_shaft, ffrf_markers=markers))
+    monkeypatch.setattr(body, "SEAT_MARKER_EXPONENTIAL_MAP", exponential_map)
+    model = build.build_train(load_train(), ModelOptions(shafts="ffrf"))
+    monkeypatch.undo()
     res = run(model, SolverSettings(t_end=t_end), progress=False)
     assert res.completed
     return {p: np.asarray(res[f"mesh:{p}:force"]) for p in ("pair1", "pair2")}
 
 
-def test_train_with_seat_nodes_equals_the_ring_node_markers():
-    """Same model, other marker nodes: the mesh forces agree to round-off (1e-7 of their RMS)."""
-    ring, seat = _mesh_forces("ring"), _mesh_forces("seat")
+@pytest.mark.parametrize("exponential_map", [2, body.SEAT_MARKER_EXPONENTIAL_MAP])
+def test_train_with_seat_nodes_equals_the_ring_node_markers(exponential_map, monkeypatch):
+    """Same model, other marker nodes (and the default rotation map of the seat markers against
+    Exudyn's default 2, the tangent map on the angular velocity): the mesh forces agree with the
+    ring-node markers of Exudyn's default to 1e-6 of their RMS (measured: 1e-8 and 1e-7)."""
+    ring, seat = _mesh_forces("ring", 2, monkeypatch), _mesh_forces("seat", exponential_map, monkeypatch)
     for p in ring:
         rms = np.sqrt(np.mean(ring[p] ** 2))
-        assert np.sqrt(np.mean((seat[p] - ring[p]) ** 2)) <= 1e-7 * rms, p
+        assert np.sqrt(np.mean((seat[p] - ring[p]) ** 2)) <= 1e-6 * rms, p
