@@ -24,7 +24,6 @@ import numpy as np
 
 from exudyn_model.mbs.stepping import step_updater
 
-
 LINEAR_SOLVERS = ("auto", "dense", "sparse")
 # object types for which "auto" picks the sparse solver (docs/performance.md, "FFRF speed")
 SPARSE_OBJECT_TYPES = ("FFRFreducedOrder",)
