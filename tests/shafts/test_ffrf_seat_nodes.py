@@ -7,11 +7,12 @@ seat nodes) for the dynamics.
 """
 import functools
 
+import exudyn as exu
 import numpy as np
 import pytest
 
 from exudyn_model.config.params import load_train
-from exudyn_model.mbs.solve import SolverSettings
+from exudyn_model.mbs.solve import SolverSettings, linear_solver_type
 from exudyn_model.shafts import body
 from exudyn_model.shafts.base import ring_quadrant_nodes
 from exudyn_model.shafts.ffrf import ffrf_arrays, seat_node_rows, with_seat_nodes
@@ -62,6 +63,15 @@ def test_with_seat_nodes_appends_massless_nodes_only(shaft):
     assert np.array_equal(out["modeBasis"][: 3 * n0], a["modeBasis"])
     for k in ("massMatrixReduced", "inertiaLocal", "mPsiTildePsi", "totalMass"):
         assert np.array_equal(out[k], a[k])
+
+
+def test_auto_linear_solver_is_sparse_with_an_ffrf_shaft(shaft):
+    mbs = exu.SystemContainer().AddSystem()
+    body.add_shaft(mbs, shaft, (0.0, 0.0, 0.0), kind="ffrf")
+    assert linear_solver_type(SolverSettings(), mbs) == exu.LinearSolverType.EigenSparse
+    rigid = exu.SystemContainer().AddSystem()
+    body.add_shaft(rigid, shaft, (0.0, 0.0, 0.0), kind="rigid")
+    assert linear_solver_type(SolverSettings(), rigid) == exu.LinearSolverType.EXUdense
 
 
 def _mesh_forces(markers, exponential_map, monkeypatch, t_end=2e-3):
