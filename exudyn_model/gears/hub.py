@@ -2,9 +2,7 @@
 
 A gear is a rigid body (Rxyz node, so the mesh connector can read its spin as a coordinate).
 On a rotor shaft it sits on the seat's own Rxyz node (an ideal hub without a joint); on an
-FFRF or rigid shaft it has its own node and an ideal (or elastic) hub joint to the seat marker,
-unless the FFRF body carries the gear's mass itself (``shaft.gear_probes``, exudyn_model.shafts.body):
-then the gear is the seat's massless probe node.
+FFRF or rigid shaft it has its own node and an ideal (or elastic) hub joint to the seat marker.
 """
 from __future__ import annotations
 
@@ -55,10 +53,6 @@ def add_gear(mbs, shaft: ShaftBody, seat: str, gear: GearParams, omega: float, g
     if seat in shaft.seat_nodes:  # rotor shaft: the gear sits on its seat's Rxyz node (an ideal hub)
         body = add_gear_on_node(mbs, shaft.seat_nodes[seat], m, Jx, Jz, gravity)
         mg = shaft.seat_markers[seat]
-    elif seat in shaft.gear_probes:  # FFRF shaft with the gear merged into it: the mesh reads the seat's probe
-        ob, nd = shaft.gear_probes[seat]
-        body = {"bodyNumber": ob, "nodeNumber": nd}
-        mg = mbs.AddMarker(MarkerBodyRigid(bodyNumber=ob, localPosition=[0, 0, 0]))
     else:
         body = mbs.CreateRigidBody(inertia=RigidBodyInertia(mass=m, inertiaTensor=np.diag([Jx, Jx, Jz])),
                                    referencePosition=list(shaft.seat_positions[seat]),

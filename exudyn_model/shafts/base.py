@@ -41,9 +41,7 @@ class ShaftBody:
     frame: FFRF floating frame ("mean_axis" | "interface"; "" when rigid);
     mode_basis: the (3N x m) basis of the FFRF object (local displacements
     u = mode_basis q relative to the frame; None when rigid); seat_nodes: seat ->
-    Rxyz node of the seat masters ("rotor" only; a gear may sit on it directly); gear_probes: seat ->
-    (massless body, Rxyz node) that follows the seat of a gear merged into an FFRF body
-    (exudyn_model.shafts.body, ``seat_masses``).
+    Rxyz node of the seat masters ("rotor" only; a gear may sit on it directly).
     """
 
     name: str
@@ -60,4 +58,3 @@ class ShaftBody:
     frame: str = ""
     mode_basis: np.ndarray | None = None
     seat_nodes: dict = field(default_factory=dict)
-    gear_probes: dict = field(default_factory=dict)

@@ -22,19 +22,13 @@ for RBE2 rings, fewer marker nodes); "ring" uses the ring's own mesh nodes as ab
 from __future__ import annotations
 
 import exudyn as exu
-from exudyn.itemInterface import (MarkerBodyPosition, MarkerBodyRigid, MarkerNodeCoordinate, MarkerNodeCoordinates,
-                                  MarkerNodePosition, MarkerNodeRigid, MarkerObjectODE2Coordinates,
-                                  MarkerSuperElementPosition, MarkerSuperElementRigid, NodePointGround,
-                                  NodeRigidBodyRxyz, ObjectConnectorCoordinate, ObjectConnectorCoordinateVector,
-                                  ObjectGenericODE2, ObjectJointGeneric, ObjectJointSpherical, ObjectRigidBody,
-                                  VObjectConnectorCoordinate, VObjectGenericODE2,
-                                  VObjectJointGeneric, VObjectJointSpherical, VObjectRigidBody)
+from exudyn.itemInterface import (MarkerBodyPosition, MarkerBodyRigid, MarkerSuperElementPosition,
+                                  MarkerSuperElementRigid)
 from exudyn.utilities import RigidBodyInertia
 import numpy as np
 
 from exudyn_model.shafts.base import SHAFT_BODY_KINDS, ShaftBody, ring_quadrant_nodes
-from exudyn_model.shafts.ffrf import (FFRF_FRAMES, ffrf_arrays, ffrf_interface, gear_points, ring_rigid_motion,
-                                      seat_node_rows, spin_stiffness, with_point_masses, with_seat_nodes)
+from exudyn_model.shafts.ffrf import FFRF_FRAMES, ffrf_arrays, ffrf_interface, seat_node_rows, with_seat_nodes
 from exudyn_model.shafts.rotor import add_rotor_shaft
 from fem.pipeline import ReducedShaft
 
@@ -48,7 +42,7 @@ SEAT_MARKER_EXPONENTIAL_MAP = 1
 
 def add_shaft(mbs, reduced: ReducedShaft, origin, *, kind: str = "ffrf", omega: float = 0.0,
               stiffness_scale: float = 1.0, stiffness_damping: float = 3e-6, gravity=(0.0, 0.0, 0.0),
-              frame: str = "mean_axis", ffrf_markers: str = "seat", seat_masses=None) -> ShaftBody:
+              frame: str = "mean_axis", ffrf_markers: str = "seat") -> ShaftBody:
     """Add one shaft to `mbs`.
 
     origin: global position of the shaft's local origin (axis along global z)
@@ -59,9 +53,7 @@ def add_shaft(mbs, reduced: ReducedShaft, origin, *, kind: str = "ffrf", omega: 
     frame: FFRF floating frame, "mean_axis" (default, fast) or "interface"
     (the first seat, as in Exudyn's Craig-Bampton examples; see the module
     docstring); ffrf_markers: FFRF seat markers on massless seat nodes ("seat", default)
-    or on the ring's mesh nodes ("ring"; module docstring); seat_masses: seat -> (m [kg], Jz, Jx
-    [kg m^2]) of the gears to merge into an FFRF body (needs ffrf_markers="seat"; module docstring):
-    ``body.gear_probes[seat]`` is then the (massless body, Rxyz node) a gear mesh connects to.
+    or on the ring's mesh nodes ("ring"; module docstring).
     """
     if kind not in SHAFT_BODY_KINDS:
         raise ValueError(f"kind must be one of {SHAFT_BODY_KINDS}, got {kind!r}")
@@ -74,8 +66,6 @@ def add_shaft(mbs, reduced: ReducedShaft, origin, *, kind: str = "ffrf", omega: 
         raise ValueError(f"frame must be one of {FFRF_FRAMES}, got {frame!r}")
     if ffrf_markers not in FFRF_MARKERS:
         raise ValueError(f"ffrf_markers must be one of {FFRF_MARKERS}, got {ffrf_markers!r}")
-    if seat_masses and (kind != "ffrf" or ffrf_markers != "seat"):
-        raise ValueError("seat_masses (gears merged into the shaft) needs kind='ffrf' and ffrf_markers='seat'")
     geom, cb, mesh = reduced.geometry, reduced.model, reduced.mesh
     origin = np.asarray(origin, float)
     w = [0.0, 0.0, float(omega)]
@@ -89,12 +79,10 @@ def add_shaft(mbs, reduced: ReducedShaft, origin, *, kind: str = "ffrf", omega: 
                      polar_inertia=float(cb.inertia[2, 2]))
     if kind == "ffrf":
         arrays = ffrf_arrays(reduced, frame)
+        mode_basis = np.asarray(arrays["modeBasis"])
         marker_nodes = {s: ([int(i) for i in quads[s]], [int(quads[s][0]), int(quads[s][2])]) for s in seats}
-        torsion = {}
         if ffrf_markers == "seat":
-            arrays, marker_nodes, torsion = _seat_nodes(reduced, arrays, seats, quads, dict(seat_masses or {}),
-                                                        frame == "mean_axis", omega)
-        mode_basis = np.asarray(arrays["modeBasis"])[: 3 * len(mesh.nodes)]
+            arrays, marker_nodes = _seat_nodes(arrays, mesh, geom, seats, quads)
         cms = ffrf_interface(arrays, stiffness_scale)
         d = cms.AddObjectFFRFreducedOrder(mbs, positionRef=list(origin), initialVelocity=[0.0, 0.0, 0.0],
                                           initialAngularVelocity=w, stiffnessProportionalDamping=stiffness_damping,
@@ -108,10 +96,6 @@ def add_shaft(mbs, reduced: ReducedShaft, origin, *, kind: str = "ffrf", omega: 
                 rotationsExponentialMap=SEAT_MARKER_EXPONENTIAL_MAP))
             body.seat_position_markers[s] = mbs.AddMarker(MarkerSuperElementPosition(
                 bodyNumber=body.body, meshNodeNumbers=position, weightingFactors=[1.0 / len(position)] * len(position)))
-        if torsion:
-            for s in seats:
-                body.seat_positions[s] = origin + np.array([0.0, 0.0, geom.seat(s).z_center])
-            _gear_probes(mbs, body, origin, omega, torsion)
     else:
         com = cb.center_of_mass
         J_com = cb.inertia - cb.mass * (np.dot(com, com) * np.eye(3) - np.outer(com, com))
@@ -131,79 +115,19 @@ def add_shaft(mbs, reduced: ReducedShaft, origin, *, kind: str = "ffrf", omega: 
     return body
 
 
-def _seat_nodes(reduced, arrays, seats, quads, seat_masses, mean_axis, omega):
-    """FFRF arrays with the seat nodes of every seat appended (module docstring) and, for the seats
-    in `seat_masses` (seat -> (m, Jz, Jx) of a gear), the gear as six point masses on its seat ring
-    (ffrf.gear_points; the mass-weighted arrays are recomputed); returns (arrays, seat -> (rigid-marker
-    nodes, position-marker nodes), seat -> torsion row t (m,): the seat's spin relative to the frame
-    is t @ q); with merged gears the arrays carry their spin stiffness (ffrf.spin_stiffness) at omega
-    [rad/s]."""
-    mesh, geom = reduced.mesh, reduced.geometry
-    rows, points, masses, picks = [], [], [], {}
+def _seat_nodes(arrays, mesh, geom, seats, quads):
+    """FFRF arrays with the massless seat nodes of every seat appended (module docstring)
+    and seat -> (rigid-marker nodes, position-marker nodes)."""
+    rows, points, picks = [], [], {}
     n = len(mesh.nodes)
     basis = np.asarray(arrays["modeBasis"], float)[: 3 * n]
     for s in seats:
         c = np.array([0.0, 0.0, geom.seat(s).z_center])
         r = float(np.mean(np.linalg.norm(mesh.nodes[quads[s]][:, :2], axis=1)))
         pts = [c] + [c + r * np.array([np.cos(a), np.sin(a), 0.0]) for a in (0.0, 2 * np.pi / 3, 4 * np.pi / 3)]
-        w = [0.0] * 4
-        if s in seat_masses:
-            m, Jz, Jx = seat_masses[s]
-            gp, gm = gear_points(c, m, Jx, Jz)
-            pts, w = pts + list(gp), w + list(gm)
         rows.append(seat_node_rows(basis, mesh.nodes, mesh.node_set(s), c, pts))
         k = n + len(points)
         picks[s] = ([k + 1, k + 2, k + 3], [k])
         points.extend(pts)
-        masses.extend(w)
-    if seat_masses:
-        out = with_point_masses(reduced, arrays, np.vstack(rows), np.array(points), np.array(masses), mean_axis)
-    else:
-        out, _ = with_seat_nodes(arrays, np.vstack(rows), np.array(points))
-    final = np.asarray(out["modeBasis"], float)[: 3 * n]
-    torsion, K_spin = {}, 0.0
-    for s, (m, Jz, Jx) in seat_masses.items():
-        X = ring_rigid_motion(final, mesh.nodes, mesh.node_set(s), [0.0, 0.0, geom.seat(s).z_center])
-        torsion[s] = X[5]
-        K_spin = K_spin + spin_stiffness(X[3:6], Jz, omega)
-    if seat_masses:
-        out["spinStiffnessReduced"] = K_spin
-    return out, picks, torsion
-
-
-def _massless_rxyz(mbs, position, omega):
-    """A massless Rxyz node and body at `position` [m] spinning at omega [rad/s] about z."""
-    nd = mbs.AddNode(NodeRigidBodyRxyz(referenceCoordinates=[*map(float, position), 0.0, 0.0, 0.0],
-                                       initialVelocities=[0.0, 0.0, 0.0, 0.0, 0.0, float(omega)]))
-    ob = mbs.AddObject(ObjectRigidBody(nodeNumber=nd, physicsMass=0.0, physicsInertia=[0.0] * 6,
-                                       visualization=VObjectRigidBody(show=False)))
-    return nd, ob
-
-
-def _gear_probes(mbs, body, origin, omega, torsion):
-    """The gear probes of a shaft with merged gears (module docstring): a massless Rxyz copy of the
-    frame (JointGeneric on node markers, cheap) gives the frame's spin as a coordinate; each probe's
-    centre follows its seat (JointSpherical to the one-node position marker), its tilts are held at
-    zero (the mesh reads only x, y and the spin), and its spin is the frame's plus the seat torsion
-    t @ q (ObjectConnectorCoordinateVector on [q, frame copy] and the probe: X0 q0 - X1 q1 = 0)."""
-    copy, _ = _massless_rxyz(mbs, origin, omega)
-    mbs.AddObject(ObjectJointGeneric(markerNumbers=[mbs.AddMarker(MarkerNodeRigid(nodeNumber=body.frame_node)),
-                                                    mbs.AddMarker(MarkerNodeRigid(nodeNumber=copy))],
-                                     constrainedAxes=[1] * 6, visualization=VObjectJointGeneric(show=False)))
-    group = mbs.AddObject(ObjectGenericODE2(nodeNumbers=[body.modal_node, copy],
-                                            visualization=VObjectGenericODE2(show=False)))
-    m_group = mbs.AddMarker(MarkerObjectODE2Coordinates(objectNumber=group))
-    ground = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=mbs.AddNode(NodePointGround()), coordinate=0))
-    for s, t in torsion.items():
-        nd, ob = _massless_rxyz(mbs, body.seat_positions[s], omega)
-        mbs.AddObject(ObjectJointSpherical(markerNumbers=[body.seat_position_markers[s],
-                                                          mbs.AddMarker(MarkerNodePosition(nodeNumber=nd))],
-                                           visualization=VObjectJointSpherical(show=False)))
-        for i in (3, 4):
-            mbs.AddObject(ObjectConnectorCoordinate(markerNumbers=[ground, mbs.AddMarker(MarkerNodeCoordinate(
-                nodeNumber=nd, coordinate=i))], visualization=VObjectConnectorCoordinate(show=False)))
-        mbs.AddObject(ObjectConnectorCoordinateVector(
-            markerNumbers=[m_group, mbs.AddMarker(MarkerNodeCoordinates(nodeNumber=nd))],
-            scalingMarker0=[[*map(float, t), 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]],
-            scalingMarker1=[[0.0, 0.0, 0.0, 0.0, 0.0, 1.0]]))  # Exudyn: X0 q0 - X1 q1 = 0
-        body.gear_probes[s] = (ob, nd)
+    out, _ = with_seat_nodes(arrays, np.vstack(rows), np.array(points))
+    return out, picks

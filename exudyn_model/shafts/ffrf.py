@@ -121,11 +121,12 @@ def _skew(d: np.ndarray) -> np.ndarray:
     return np.array([[0.0, -d[2], d[1]], [d[2], 0.0, -d[0]], [-d[1], d[0], 0.0]])
 
 
-def ring_rigid_motion(basis: np.ndarray, nodes: np.ndarray, ring: np.ndarray, center) -> np.ndarray:
-    """The rigid motion (6 x m: translation t, rotation theta per mode) of the seat ring `ring` (node
-    indices) about `center` [m] in the mode basis (3N x m): least squares of u_i = t + theta x (x_i - c)
-    over the ring nodes, exact for a rigid (RBE2) ring. Raises ValueError if the ring does not move
-    rigidly (relative residual above RING_RIGIDITY_TOLERANCE)."""
+def seat_node_rows(basis: np.ndarray, nodes: np.ndarray, ring: np.ndarray, center, points) -> np.ndarray:
+    """Mode-basis rows (3k x m) of the points `points` (k x 3, local [m]) rigidly attached
+    to the seat ring `ring` (node indices) about `center` (module docstring): per mode the
+    ring's rigid motion u_i = t + theta x (x_i - c) is fitted over the ring nodes and
+    evaluated at the points. Raises ValueError if the ring does not move rigidly in the
+    basis (relative residual above RING_RIGIDITY_TOLERANCE)."""
     ring = np.asarray(ring, int)
     c = np.asarray(center, float)
     basis = np.asarray(basis, float)
@@ -136,63 +137,7 @@ def ring_rigid_motion(basis: np.ndarray, nodes: np.ndarray, ring: np.ndarray, ce
     if resid > RING_RIGIDITY_TOLERANCE:
         raise ValueError(f"seat ring does not move rigidly in the mode basis (relative residual {resid:.2e}): "
                          "seat nodes need RBE2 seat interfaces")
-    return X
-
-
-def seat_node_rows(basis: np.ndarray, nodes: np.ndarray, ring: np.ndarray, center, points) -> np.ndarray:
-    """Mode-basis rows (3k x m) of the points `points` (k x 3, local [m]) rigidly attached
-    to the seat ring `ring` about `center` (module docstring): the ring's rigid motion
-    (:func:`ring_rigid_motion`) evaluated at the points."""
-    X = ring_rigid_motion(basis, nodes, ring, center)
-    c = np.asarray(center, float)
     return np.vstack([np.hstack([np.eye(3), -_skew(np.asarray(p, float) - c)]) @ X for p in points])
-
-
-def gear_points(center, mass: float, Jx: float, Jz: float) -> tuple[np.ndarray, np.ndarray]:
-    """Six point masses (positions 6 x 3 [m], masses [kg]) with the mass `mass` [kg], centre of mass
-    `center` and inertia diag(Jx, Jx, Jz) [kg m^2] about it of a rigid gear: two rings of three
-    points at 120 deg, radius r = sqrt(Jz / m), at z = c +- a with a^2 = Jx / m - r^2 / 2 (for an
-    annulus gear a = b / sqrt(12)). A rigid body's inertia forces depend only on these three
-    quantities, so the points rigidly attached to the seat ring are the gear (exact)."""
-    if not (mass > 0 and Jz > 0 and Jx > 0):
-        raise ValueError(f"gear mass and inertias must be > 0, got m={mass!r}, Jx={Jx!r}, Jz={Jz!r}")
-    r2 = Jz / mass
-    a2 = Jx / mass - 0.5 * r2
-    if a2 < 0:
-        raise ValueError(f"gear inertia Jx={Jx!r} kg m^2 below Jz/2={0.5 * Jz!r}: not a body of revolution")
-    r, a = np.sqrt(r2), np.sqrt(a2)
-    c = np.asarray(center, float)
-    pts = [c + np.array([r * np.cos(t), r * np.sin(t), dz]) for dz in (-a, a)
-           for t in (0.0, 2 * np.pi / 3, 4 * np.pi / 3)]
-    return np.array(pts), np.full(6, mass / 6.0)
-
-
-def spin_stiffness(rotation_rows: np.ndarray, Jz: float, omega: float) -> np.ndarray:
-    """Reduced stiffness (m x m) [N m/rad per modal unit^2] that restores the exact rotation of a rigid
-    gear (polar inertia Jz [kg m^2], symmetric about the spin axis) represented by point masses in a
-    linear FFRF basis spinning at omega [rad/s]: the points move by u = theta x d, which lengthens their
-    radius at second order, so the centrifugal potential softens the seat rotation theta by
-    omega^2 diag(Jz/2, Jz/2, Jz) (the exact rotation exp(theta~) d keeps the radius; second-order
-    expansion of the kinetic energy 1/2 sum m |omega x R d|^2); this adds it back:
-    K = omega^2 T^T diag(Jz/2, Jz/2, Jz) T with T = `rotation_rows` (3 x m, the seat rotation per mode)."""
-    T = np.asarray(rotation_rows, float)
-    return float(omega) ** 2 * T.T @ np.diag([0.5 * Jz, 0.5 * Jz, Jz]) @ T
-
-
-def with_point_masses(reduced: ReducedShaft, arrays, rows: np.ndarray, positions: np.ndarray,
-                      masses: np.ndarray, mean_axis: bool = True) -> dict:
-    """FFRF arrays of `reduced` with nodes appended (`rows` 3k x m of the basis, `positions` k x 3,
-    point `masses` k [kg], zero for marker nodes): the full mass matrix gets the point masses, the basis
-    is projected mean-axis again with it (module docstring; ``mean_axis=False``: kept) and Exudyn's
-    precomputations are redone; the reduced stiffness is kept (K Phi = 0: the projection does not
-    change it)."""
-    nodes = np.vstack([reduced.mesh.nodes, np.asarray(positions, float)])
-    M = assemble_mass(reduced.mesh, reduced.geometry.material.density)
-    M_aug = sp.block_diag([M, sp.diags(np.repeat(np.asarray(masses, float), 3))], format="csr")
-    Psi = np.vstack([np.asarray(arrays["modeBasis"], float), np.asarray(rows, float)])
-    if mean_axis:
-        Psi = mean_axis_basis(nodes, M_aug, Psi)
-    return exudyn_arrays(nodes, None, M_aug, Psi, stiffness_reduced=arrays["stiffnessMatrixReduced"])
 
 
 def with_seat_nodes(arrays, rows: np.ndarray, positions: np.ndarray) -> tuple[dict, int]:
@@ -215,8 +160,7 @@ def ffrf_interface(arrays, stiffness_scale: float = 1.0, node_type: str = "ep") 
     if node_type not in NODE_TYPES:
         raise ValueError(f"node_type must be one of {NODE_TYPES}, got {node_type!r}")
     data = {k: np.array(arrays[k]) for k in FFRF_ARRAYS}
-    data["stiffnessMatrixReduced"] = data["stiffnessMatrixReduced"] * stiffness_scale \
-        + np.asarray(arrays.get("spinStiffnessReduced", 0.0))  # merged gears (spin_stiffness): physics, not scaled
+    data["stiffnessMatrixReduced"] = data["stiffnessMatrixReduced"] * stiffness_scale
     info = [int(i) for i in arrays["infoList"]]
     n_modes, dim = info[0], info[2]
     n_rot = 4 if node_type == "ep" else 3

@@ -36,7 +36,7 @@ from exudyn_model.bearings.train_law import train_bearing_law
 from exudyn_model.config import parts as tp
 from exudyn_model.config.operating_point import OperatingPoint, operating_point
 from exudyn_model.config.params import TrainParams
-from exudyn_model.gears.hub import add_gear, gear_inertia
+from exudyn_model.gears.hub import add_gear
 from exudyn_model.gears.law import MeshGeometry, MeshLaw
 from exudyn_model.gears.mesh import add_gear_mesh, add_mesh_sensors
 from exudyn_model.physics.gear_stiffness import MeshStiffness
@@ -112,13 +112,10 @@ def build_train(train: TrainParams, options: ModelOptions = ModelOptions(), prog
         red = reduce_train_shaft(train, sp.name, with_ffrf=flexible, with_rotor=flexible and full, progress=say,
                                  **boundary)
         origin = (sp.center_xy[0], sp.center_xy[1], sp.z_offset)
-        # FFRF shafts carry their gears' mass and inertia themselves (no hub joints; shafts.body, seat_masses)
-        merged = {g.seat: gear_inertia(tp.gear_params(train, g.name)) for g in train.gears if g.shaft == sp.name} \
-            if options.shafts == "ffrf" and options.ffrf_frame == "mean_axis" else None
         model.shafts[sp.name] = add_shaft(mbs, red, origin, kind=options.shafts, omega=op.shaft_speeds[sp.name],
                                           stiffness_scale=options.stiffness_scale,
                                           stiffness_damping=options.shaft_damping, gravity=gravity,
-                                          frame=options.ffrf_frame, seat_masses=merged)
+                                          frame=options.ffrf_frame)
     # gears
     for g in train.gears:
         gb = add_gear(mbs, model.shafts[g.shaft], g.seat, tp.gear_params(train, g.name), op.shaft_speeds[g.shaft],
