@@ -70,14 +70,30 @@ class EngineAndGovernor:
         self.integral = 0.0
         self.t_last = 0.0
         self.static = False  # True during the static preload: apply the mean torque T0 only
+        # run-up (system.run_up): `ramp` (config.speed_ramp.SpeedRamp) makes the speed reference w(t) and adds
+        # the feed-forward torque J_eq dw/dt; `inertia_series` (T0, a, b): the reciprocating-inertia part of
+        # the series at the speed w0, rescaled by (w / w0)^2 at the actual speed w
+        self.ramp = None
+        self.inertia_series = None
         self.log_t, self.log_T, self.log_applied, self.log_force = [], [], [], []
 
-    def engine_torque(self, theta):
-        """T(theta) [N m] of the series at crank angle theta [rad]."""
+    def engine_torque(self, theta, w=None):
+        """T(theta) [N m] of the series at crank angle theta [rad]; with ``inertia_series`` set and the
+        crank speed w [rad/s] given, its inertia part scaled to w (T_inertia ~ w^2, paper Eq. 1)."""
         if len(self.a) == 0:
             return self.t0
         ph = self.k * theta
-        return self.t0 + float(np.cos(ph) @ self.a + np.sin(ph) @ self.b)
+        T = self.t0 + float(np.cos(ph) @ self.a + np.sin(ph) @ self.b)
+        if self.inertia_series is not None and w is not None:
+            t0, a, b = self.inertia_series
+            T += ((w / self.w0) ** 2 - 1.0) * (t0 + float(np.cos(ph) @ a + np.sin(ph) @ b))
+        return T
+
+    def reference(self, t):
+        """(speed reference [rad/s], feed-forward torque [N m]) at time t [s]: (w0, 0) without a ramp."""
+        if self.ramp is None:
+            return self.w0, 0.0
+        return self.ramp.speed(t), self.J_eq * self.ramp.acceleration(t)
 
     def __call__(self, mbs, t_end, h):
         if self.static:
@@ -86,14 +102,15 @@ class EngineAndGovernor:
         th, w = self.reader.angle_rate(mbs)
         th, w = self.sense * th, self.sense * w
         dynamic = 0 < h and abs(h * w) < 1.0
+        w_ref, T_ff = self.reference(t_end)
         if dynamic:
             th += h * w
-            err = w - self.w0
+            err = w - w_ref
             self.integral += err * (t_end - self.t_last)
             self.t_last = t_end
         else:
-            err = w - self.w0
-        T = self.engine_torque(th) - self.kp * err - self.ki * self.integral
+            err = w - w_ref
+        T = self.engine_torque(th, w) + T_ff - self.kp * err - self.ki * self.integral
         mbs.SetLoadParameter(self.load, "loadVector", [0.0, 0.0, self.sense * T])
         if dynamic:
             self.log_t.append(t_end - h)

@@ -210,4 +210,8 @@ def add_rotor_shaft(mbs, reduced: ReducedShaft, origin, *, omega: float = 0.0, s
                                                 dampingMatrix=D, forceVector=force, name=geom.name,
                                                 visualization=VObjectGenericODE2(show=False)))
     body.frame_node = nodes[0]
+    # the spin-dependent terms as D = D_0 + Omega D_1, K = K_0 + Omega K_1 (for shafts.rotor_spin, which re-sets
+    # them at the measured spin during a run-up); the object holds them at Omega = omega
+    body.spin_terms = {"omega": float(omega), "D0": stiffness_damping * mats["stiffness"], "D1": mats["gyroscopic"],
+                       "K0": mats["stiffness"], "K1": -stiffness_damping * (mats["stiffness"] @ mats["rotation_generator"])}
     return body
