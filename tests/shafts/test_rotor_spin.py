@@ -10,8 +10,8 @@ rewrites the matrices only when the spin has drifted by more than the tolerance.
 from functools import partial
 
 import exudyn as exu
-from exudyn.itemInterface import (MarkerNodePosition, NodePointGround, ObjectConnectorCartesianSpringDamper,
-                                  LoadTorqueVector, MarkerNodeRigid)
+from exudyn.itemInterface import (LoadTorqueVector, MarkerNodePosition, MarkerNodeRigid, NodePointGround,
+                                  ObjectConnectorCartesianSpringDamper)
 import numpy as np
 import pytest
 
