@@ -15,7 +15,7 @@ import numpy as np
 
 from exudyn_model.config.parts import load_checked
 from exudyn_model.config.speed_ramp import SpeedRamp
-from exudyn_model.report.order_tracking import pair_orders, result_order_tracks
+from exudyn_model.report.order_tracking import result_order_tracks
 from exudyn_model.system.options import ModelOptions
 from exudyn_model.system.results import TrainResults
 from exudyn_model.system.run_up import default_settings, run_up
@@ -24,31 +24,47 @@ CASES = {"rotor": ("rotor", False), "rotor-follow": ("rotor", True), "ffrf": ("f
          "rotor-steady": ("rotor", False), "ffrf-steady": ("ffrf", False)}
 
 
-def compare(out: Path, cases, ref: str) -> dict:
-    runs = {c: TrainResults.load(out / c) for c in cases if (out / c / "metadata.json").exists()}
-    r0 = runs[ref]
+def rms_table(r0, r) -> dict:
+    """RMS of r - r0 for the mesh forces and the radial support forces, after the first 10 ms."""
     keys = [k for k in r0.signals if k.startswith("mesh:") and k.endswith(":force")]
     keys += [k for k in r0.signals if k.startswith("bearing:") and k[-2:] in ("Fx", "Fy")]
-    table = {}
-    m = r0.t >= 0.01  # after the first 10 ms (the dynamic start)
-    for c, r in runs.items():
-        if c == ref:
-            continue
-        row = {}
-        for k in keys:
-            a, b = r[k][m], np.interp(r0.t[m], r.t, r[k])  # same output times
-            a = r0[k][m]
-            d = b - a
-            row[k] = {"rms_diff_rel": float(np.sqrt(np.mean(d ** 2)) / np.sqrt(np.mean((a - a.mean()) ** 2))),
-                      "rms_diff_N": float(np.sqrt(np.mean(d ** 2))), "rms_ref_dyn_N": float(np.std(a))}
-        table[c] = row
-    orders = {}
-    for c, r in runs.items():
-        tr = result_order_tracks(r, revs_per_block=1)
-        orders[c] = {sig: {f"{o:g}": [float(x) for x in amp] for o, amp in zip(t.orders, t.amplitude.T)}
-                     for sig, t in tr.items()} | {"speed_rpm": [float(x) for x in next(iter(tr.values())).speed_rpm]}
-    return {"rms": table, "orders": orders, "wall_s": {c: r.meta["wall_time_s"] for c, r in runs.items()},
-            "pair_orders": pair_orders(r0.meta)}
+    m = r0.t >= 0.01
+    row = {}
+    for k in keys:
+        a, b = r0[k][m], np.interp(r0.t[m], r.t, r[k])
+        d = b - a
+        row[k] = {"rms_diff_rel": float(np.sqrt(np.mean(d ** 2)) / np.std(a)), "rms_diff_N": float(np.sqrt(np.mean(d ** 2))),
+                  "rms_ref_dyn_N": float(np.std(a))}
+    return row
+
+
+def order_table(r0, r, revs_per_block: float = 1.0) -> dict:
+    """Per signal and order: max over blocks of |A - A_ref|, and that over the order's largest A_ref."""
+    t0, t1 = result_order_tracks(r0, revs_per_block=revs_per_block), result_order_tracks(r, revs_per_block=revs_per_block)
+    out = {}
+    for sig, a in t0.items():
+        b = t1[sig]
+        n = min(len(a.speed_rpm), len(b.speed_rpm))
+        for j, o in enumerate(a.orders):
+            d = np.abs(b.amplitude[:n, j] - a.amplitude[:n, j]).max()
+            out[f"{sig} order {o:.4g}"] = {"max_abs_diff_N": float(d), "ref_peak_N": float(a.amplitude[:n, j].max()),
+                                          "rel_to_peak": float(d / a.amplitude[:n, j].max())}
+    return out
+
+
+def compare(out: Path, pairs) -> dict:
+    runs = {}
+    res = {}
+    for ref, c in pairs:
+        for x in (ref, c):
+            if x not in runs and (out / x / "metadata.json").exists():
+                runs[x] = TrainResults.load(out / x)
+        if ref in runs and c in runs:
+            res[f"{c} vs {ref}"] = {"rms": rms_table(runs[ref], runs[c]), "orders": order_table(runs[ref], runs[c])}
+    return {"comparisons": res, "wall_s": {c: r.meta["wall_time_s"] for c, r in runs.items()}}
+
+
+PAIRS = [("ffrf", "rotor"), ("ffrf", "rotor-follow"), ("rotor-follow", "rotor"), ("ffrf-steady", "rotor-steady")]
 
 
 def main() -> int:
@@ -84,12 +100,18 @@ def main() -> int:
                 load = f.read().split()[0]
             print(f"{c}: {r.status}, wall {wall:.1f} s, cpu {cpu:.1f} s, solve {r.meta['wall_time_s']:.1f} s, "
                   f"load {load}", flush=True)
-    res = compare(out, a.cases, "ffrf" if "ffrf" in a.cases else a.cases[0])
+    res = compare(out, PAIRS)
     (out / "compare.json").write_text(json.dumps(res, indent=1))
-    for c, row in res["rms"].items():
-        for k, v in row.items():
-            print(f"{c:14s} {k:28s} rms diff {v['rms_diff_N']:9.2f} N = {100 * v['rms_diff_rel']:6.2f} % of "
-                  f"dyn rms {v['rms_ref_dyn_N']:9.1f} N")
+    for name, cmp in res["comparisons"].items():
+        rows = cmp["rms"]
+        mesh = {k: v for k, v in rows.items() if k.startswith("mesh:")}
+        brg = max((v["rms_diff_rel"], k) for k, v in rows.items() if k.startswith("bearing:") and v["rms_ref_dyn_N"] > 500)
+        print(f"{name}: " + ", ".join(f"{k} {v['rms_diff_N']:.1f} N ({100 * v['rms_diff_rel']:.2f} %)" for k, v in mesh.items())
+              + f"; worst support (dyn > 500 N) {brg[1]} {100 * brg[0]:.2f} %")
+        worst = sorted(cmp["orders"].items(), key=lambda kv: -kv[1]["rel_to_peak"])[:4]
+        for k, v in worst:
+            print(f"    {k:40s} max |dA| {v['max_abs_diff_N']:8.1f} N = {100 * v['rel_to_peak']:5.2f} % of its peak "
+                  f"{v['ref_peak_N']:8.1f} N")
     return 0
 
 
