@@ -24,7 +24,7 @@ import numpy as np
 
 from exudyn_model.config import parts as tp
 from exudyn_model.config.params import TrainParams
-from exudyn_model.config.run_limits import STEPS_PER_MESH_PERIOD
+from exudyn_model.config.run_limits import STEPS_PER_MESH_PERIOD, output_step
 from exudyn_model.config.speed_ramp import RPM, SpeedRamp
 from exudyn_model.mbs.solve import SolverSettings
 from exudyn_model.physics.engine_orders import torque_fourier
@@ -84,7 +84,7 @@ def run_up(train: TrainParams, ramp: SpeedRamp, options: ModelOptions = ModelOpt
     and ``sane_until_s`` against the ramp's reference speeds. settings: default h = 1e-5 s,
     t_end = the ramp's end + SETTLE_S."""
     if settings is None:
-        settings = SolverSettings(t_end=ramp.end_s + SETTLE_S, step=1e-5, output_step=2e-5)
+        settings = default_settings(ramp)
     check_ramp_step(train, ramp, settings.step)
     model = build_run_up(train, ramp, options, follow_spin=follow_spin, spin_tolerance=spin_tolerance,
                          progress=say)
@@ -100,6 +100,5 @@ def run_up(train: TrainParams, ramp: SpeedRamp, options: ModelOptions = ModelOpt
 
 
 def default_settings(ramp: SpeedRamp, step: float = 1e-5, settle_s: float = SETTLE_S, **kw) -> SolverSettings:
-    """SolverSettings for the ramp: t_end = ramp end + settle_s, signals every 2e-5 s (or the step)."""
-    out = max(step, 2e-5)
-    return replace(SolverSettings(), t_end=ramp.end_s + settle_s, step=step, output_step=out, **kw)
+    """SolverSettings for the ramp: t_end = ramp end + settle_s, signals every config.run_limits.output_step(step)."""
+    return replace(SolverSettings(), t_end=ramp.end_s + settle_s, step=step, output_step=output_step(step), **kw)
