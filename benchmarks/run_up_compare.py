@@ -15,7 +15,7 @@ import numpy as np
 
 from exudyn_model.config.parts import load_checked
 from exudyn_model.config.speed_ramp import SpeedRamp
-from exudyn_model.report.order_tracking import result_order_tracks
+from exudyn_model.report.order_tracking import result_order_tracks, support_signal
 from exudyn_model.system.options import ModelOptions
 from exudyn_model.system.results import TrainResults
 from exudyn_model.system.run_up import default_settings, run_up
@@ -33,14 +33,16 @@ def rms_table(r0, r) -> dict:
     for k in keys:
         a, b = r0[k][m], np.interp(r0.t[m], r.t, r[k])
         d = b - a
-        row[k] = {"rms_diff_rel": float(np.sqrt(np.mean(d ** 2)) / np.std(a)), "rms_diff_N": float(np.sqrt(np.mean(d ** 2))),
-                  "rms_ref_dyn_N": float(np.std(a))}
+        rms = float(np.sqrt(np.mean(d ** 2)))
+        row[k] = {"rms_diff_rel": rms / float(np.std(a)), "rms_diff_N": rms, "rms_ref_dyn_N": float(np.std(a))}
     return row
 
 
 def order_table(r0, r, revs_per_block: float = 1.0) -> dict:
     """Per signal and order: max over blocks of |A - A_ref|, and that over the order's largest A_ref."""
-    t0, t1 = result_order_tracks(r0, revs_per_block=revs_per_block), result_order_tracks(r, revs_per_block=revs_per_block)
+    sig = [f"mesh:{p}:force" for p in r0.meta["pairs"]] + [support_signal(r0)]  # the same signals in both
+    t0 = result_order_tracks(r0, signals=sig, revs_per_block=revs_per_block)
+    t1 = result_order_tracks(r, signals=sig, revs_per_block=revs_per_block)
     out = {}
     for sig, a in t0.items():
         b = t1[sig]
@@ -105,9 +107,10 @@ def main() -> int:
     for name, cmp in res["comparisons"].items():
         rows = cmp["rms"]
         mesh = {k: v for k, v in rows.items() if k.startswith("mesh:")}
-        brg = max((v["rms_diff_rel"], k) for k, v in rows.items() if k.startswith("bearing:") and v["rms_ref_dyn_N"] > 500)
-        print(f"{name}: " + ", ".join(f"{k} {v['rms_diff_N']:.1f} N ({100 * v['rms_diff_rel']:.2f} %)" for k, v in mesh.items())
-              + f"; worst support (dyn > 500 N) {brg[1]} {100 * brg[0]:.2f} %")
+        brg = max((v["rms_diff_rel"], k) for k, v in rows.items()
+                  if k.startswith("bearing:") and v["rms_ref_dyn_N"] > 500)
+        text = ", ".join(f"{k} {v['rms_diff_N']:.1f} N ({100 * v['rms_diff_rel']:.2f} %)" for k, v in mesh.items())
+        print(f"{name}: {text}; worst support (dyn > 500 N) {brg[1]} {100 * brg[0]:.2f} %")
         worst = sorted(cmp["orders"].items(), key=lambda kv: -kv[1]["rel_to_peak"])[:4]
         for k, v in worst:
             print(f"    {k:40s} max |dA| {v['max_abs_diff_N']:8.1f} N = {100 * v['rel_to_peak']:5.2f} % of its peak "

@@ -30,7 +30,8 @@ MAX_STEPS = 2_000_000  # a longer ramp is a study for the runner, not one transi
 def parse(argv=None) -> argparse.Namespace:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--config", default=None, help="train TOML (default: the embedded paper train)")
-    ap.add_argument("--from", dest="start", type=float, default=800.0, help="start speed [r/min] (default: %(default)s)")
+    ap.add_argument("--from", dest="start", type=float, default=800.0,
+                    help="start speed [r/min] (default: %(default)s)")
     ap.add_argument("--to", dest="end", type=float, default=2400.0, help="end speed [r/min] (default: %(default)s)")
     g = ap.add_mutually_exclusive_group()
     g.add_argument("--rate", type=float, default=None,

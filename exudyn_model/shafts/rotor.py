@@ -212,6 +212,7 @@ def add_rotor_shaft(mbs, reduced: ReducedShaft, origin, *, omega: float = 0.0, s
     body.frame_node = nodes[0]
     # the spin-dependent terms as D = D_0 + Omega D_1, K = K_0 + Omega K_1 (for shafts.rotor_spin, which re-sets
     # them at the measured spin during a run-up); the object holds them at Omega = omega
+    KJ = mats["stiffness"] @ mats["rotation_generator"]
     body.spin_terms = {"omega": float(omega), "D0": stiffness_damping * mats["stiffness"], "D1": mats["gyroscopic"],
-                       "K0": mats["stiffness"], "K1": -stiffness_damping * (mats["stiffness"] @ mats["rotation_generator"])}
+                       "K0": mats["stiffness"], "K1": -stiffness_damping * KJ}
     return body

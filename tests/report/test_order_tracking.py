@@ -1,9 +1,9 @@
 """Computed order tracking (exudyn_model.report.order_tracking).
 
 Reference: synthetic run-ups with known order content. A linear chirp of the shaft speed
-800 -> 2400 r/min in 4 s (400 r/min per s, blocks of 4 revolutions) (the angle in closed form) carries an engine order 4 whose amplitude
-grows with speed^2 (A = 100 (w / w_0)^2), a non-integer mesh order 47.3 of constant
-amplitude 30 and a fixed-frequency component (a "resonance" at 350 Hz, which is no order
+800 -> 2400 r/min in 4 s (400 r/min per s, blocks of 4 revolutions; the angle in closed form)
+carries an engine order 4 whose amplitude grows with speed^2 (A = 100 (w / w_0)^2), a
+non-integer mesh order 47.3 of constant amplitude 30 and a fixed-frequency component (a "resonance" at 350 Hz, which is no order
 and must not show in the tracks away from its crossings). Tracked amplitudes must equal the
 known ones at each block's mean speed within 1 %, and the speed axis the chirp's.
 """

@@ -11,7 +11,8 @@ def test_help_lists_the_ramp_options(capsys):
     with pytest.raises(SystemExit) as e:
         main(["--help"])
     out = capsys.readouterr().out
-    assert e.value.code == 0 and all(f in out for f in ("--from", "--to", "--rate", "--duration", "--shafts", "--out"))
+    assert e.value.code == 0
+    assert all(f in out for f in ("--from", "--to", "--rate", "--duration", "--shafts", "--out"))
 
 
 @pytest.mark.parametrize("argv, match", [
