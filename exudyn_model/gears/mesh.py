@@ -27,7 +27,10 @@ and velocityOffset (= de/dt) once per time step at the predicted end-of-step
 pinion angle, the Newton iteration stays in C++; the contact law
 (mesh_law module docstring) is a symbolic (C++) user function on top. Method
 'python' evaluates the whole law in a Python user function in every Newton
-iteration (reference, slow). The gear nodes must be ``NodeRigidBodyRxyz``
+iteration (reference, slow). Method 'symbolic' (the train's) evaluates the whole law, stiffness
+and error included, as a symbolic (C++) user function of the pinion's per-step SpinVariables
+(exudyn_model.gears.symbolic_law): the same predicted end-of-step phase as 'step', with no
+parameter writes and no Python in the step. The gear nodes must be ``NodeRigidBodyRxyz``
 (spin = coordinate 5); the connector only needs those nodes, so it works for
 gears on rigid, rotor and FFRF shafts.
 
@@ -55,10 +58,11 @@ import numpy as np
 
 from exudyn_model.gears.law import (MeshGeometry, MeshLaw, _harmonics, _k_scalar, _prediction, flank_force_scalar,
                                     mesh_error, mesh_error_rate, mesh_stiffness)
+from exudyn_model.gears.symbolic_law import flank_expr, mesh_force_function
 from exudyn_model.mbs.stepping import SpinReader, keep_alive, step_updater
 from exudyn_model.physics.gear_pair import line_of_action
 
-METHODS = ("step", "python")
+METHODS = ("step", "python", "symbolic")
 
 
 @dataclass
@@ -88,6 +92,7 @@ class GearMesh:
     coast_constraints: tuple = ()
     n_coast: np.ndarray | None = None
     coast_user_function: object = None
+    static_function: object = None  # drive-flank function of the static preload (None: Exudyn's linear law)
 
     @property
     def has_coast_flank(self) -> bool:
@@ -149,6 +154,8 @@ def add_gear_mesh(mbs, pinion_node, gear_node, law: MeshLaw, geometry: MeshGeome
         mesh.n_coast = nc
     if method == "python":
         _install_python_law(mbs, mesh)
+    elif method == "symbolic":
+        _install_symbolic_law(mbs, mesh)
     else:
         if law.contact_loss:
             _install_symbolic_contact(mbs, mesh)
@@ -220,24 +227,13 @@ class _MeshStepUpdate:
 
 
 def _symbolic_flank(mbs, spring, w):
-    """The one-flank contact law (mesh_law.flank_force) as a symbolic (C++)
-    springForceUserFunction of ``spring``, using the stiffness, damping,
-    offset and velocityOffset parameters Exudyn passes in."""
-    esym = exu.symbolic
-    zero, one = esym.Real(0.0), esym.Real(1.0)
+    """The one-flank contact law (law.flank_force; gears.symbolic_law.flank_expr) as a symbolic
+    (C++) springForceUserFunction of ``spring``, using the stiffness, damping, offset and
+    velocityOffset parameters Exudyn passes in (set per step by _MeshStepUpdate)."""
     w = float(w)
 
     def uf(mbs, t, itemNumber, u, v, k, d, off, voff, fd, fs, ed, fv, fz):
-        p = u - off
-        pd = v - voff
-        if w <= 0:  # plain Kelvin-Voigt contact (force jumps by c p' at impact)
-            return esym.IfThenElse(p > zero, esym.max(k * p + d * pd, zero), zero)
-        q = p + esym.Real(w)
-        inside = esym.IfThenElse(p > esym.Real(-w), one, zero)  # 1 inside the rounded zone or beyond
-        full = p >= esym.Real(w)
-        R = esym.IfThenElse(full, p, inside * q * q * esym.Real(0.25 / w))
-        dR = esym.IfThenElse(full, one, inside * q * esym.Real(0.5 / w))
-        return esym.max(k * R + d * dR * pd, zero)
+        return flank_expr(k, d, w, u - off, v - voff)
 
     sym = CreateSymbolicUserFunction(mbs, uf, "springForceUserFunction", spring)
     mbs.SetObjectParameter(spring, "springForceUserFunction", sym)
@@ -254,6 +250,29 @@ def _install_symbolic_contact(mbs, mesh: GearMesh):
         mesh.coast_user_function = _symbolic_flank(mbs, mesh.coast_spring, w)
 
 
+def _install_symbolic_law(mbs, mesh: GearMesh):
+    """The whole law (k, e, de/dt and the flank law) as symbolic functions of the pinion's
+    SpinVariables (gears.symbolic_law); the static preload uses its linear form."""
+    law, sense = mesh.law, mesh.geometry.drive_sense
+    spin = step_updater(mbs).spin_variables(mbs, mesh.pinion_node)
+
+    def install(spring, flank):
+        f = mesh_force_function(mbs, spring, law, sense, spin, flank)
+        keep_alive(mbs, f)
+        return f
+
+    if not law.contact_loss:
+        mesh.user_function = install(mesh.spring, "linear")
+        mbs.SetObjectParameter(mesh.spring, "springForceUserFunction", mesh.user_function)
+        return
+    mesh.symbolic = mesh.user_function = install(mesh.spring, "drive")
+    mesh.static_function = install(mesh.spring, "linear")
+    mbs.SetObjectParameter(mesh.spring, "springForceUserFunction", mesh.user_function)
+    if mesh.has_coast_flank:
+        mesh.coast_user_function = install(mesh.coast_spring, "coast")
+        mbs.SetObjectParameter(mesh.coast_spring, "springForceUserFunction", mesh.coast_user_function)
+
+
 def linear_for_static(mbs, mesh: GearMesh, linear: bool) -> None:
     """Switch a contact mesh to the linear law of its drive flank and the coast
     flank off (linear=True) or back to the contact law (False). A static solve
@@ -262,7 +281,8 @@ def linear_for_static(mbs, mesh: GearMesh, linear: bool) -> None:
     equilibrium (drive flank closed, coast flank open) both laws agree."""
     if not mesh.law.contact_loss or mesh.user_function is None:
         return
-    mbs.SetObjectParameter(mesh.spring, "springForceUserFunction", 0 if linear else mesh.user_function)
+    static = 0 if mesh.static_function is None else mesh.static_function
+    mbs.SetObjectParameter(mesh.spring, "springForceUserFunction", static if linear else mesh.user_function)
     if mesh.has_coast_flank:
         mbs.SetObjectParameter(mesh.coast_spring, "activeConnector", not linear)
 

@@ -1,0 +1,80 @@
+"""The laws in C++ (symbolic user functions of per-step SpinVariables) against the Python laws.
+
+Model: the rigid gear pair of tests/connectors/test_connectors.py (paper pair 1 on two rigid
+shafts, two bearings each). Reference: the same system with the per-step parameter path
+(method "step": k, e, de/dt evaluated in Python at the same predicted end-of-step angle and
+written into the spring), whose laws are exudyn_model.gears.law; the two must give the same
+forces to the Newton tolerance (relTol 1e-7 here: the only difference is the order of the
+floating-point operations of k(theta), so any difference beyond the solver's tolerance is a
+wrong C++ law). And against the per-Newton-iteration Python law (method "python") within the
+bound the step path has against it (test_step_update_matches_per_iteration_python).
+"""
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+exu = pytest.importorskip("exudyn")
+
+from exudyn_model.gears.law import MeshLaw, mesh_error, mesh_error_rate, mesh_stiffness  # noqa: E402
+from exudyn_model.gears.symbolic_law import mesh_error_expr, mesh_phase, mesh_stiffness_expr  # noqa: E402
+from exudyn_model.mbs.stepping import step_updater  # noqa: E402
+from tests.connectors.test_connectors import C_MESH, RB1, W_2000, Z1, build_pair, run, start_from_static  # noqa: E402
+
+T = 1500.0
+LAW = MeshLaw(k0=9.3e8, z_pinion=Z1, cos_coeffs=(1.5e8, -4e7, 1e7), sin_coeffs=(0.0, 3e7), error_amplitude=5e-6,
+              error_phase=0.4, damping=C_MESH)
+
+
+def test_symbolic_expressions_equal_python_law():
+    """k, e and de/dt as expressions of the SpinVariables equal law.mesh_stiffness / mesh_error /
+    mesh_error_rate at the predicted angle theta + h w (round-off), for both drive senses, and the
+    prediction is dropped for a 'step' beyond a quarter mesh cycle (law._prediction)."""
+    m = build_pair(LAW, method="symbolic", torque=T, lock_gear=True)
+    mbs = m["mbs"]
+    spin = step_updater(mbs).spin_variables(mbs, m["node0"])
+    for sense in (1, -1):
+        x, w = mesh_phase(LAW, sense, spin)
+        k = mesh_stiffness_expr(LAW, x)
+        e, ed = mesh_error_expr(LAW, x, w)
+        for th, om, h in ((0.3, 209.0, 1e-5), (123.4567, -180.0, 1e-5), (2.0, 209.0, 1e-2)):
+            spin.theta.SetValue(th)
+            spin.omega.SetValue(om)
+            spin.increment.SetValue(h * om)
+            d = sense * h * om
+            th1 = sense * th + (d if abs(Z1 * d) <= 0.5 * math.pi else 0.0)
+            assert k.Evaluate() == pytest.approx(float(mesh_stiffness(LAW, th1)), rel=1e-13)
+            assert e.Evaluate() == pytest.approx(float(mesh_error(LAW, th1)), rel=1e-11, abs=1e-19)
+            assert ed.Evaluate() == pytest.approx(float(mesh_error_rate(LAW, th1, sense * om)), rel=1e-11, abs=1e-16)
+
+
+@pytest.mark.parametrize("contact", [False, True])
+def test_symbolic_mesh_matches_step_path(contact):
+    """The C++ law ('symbolic') and the per-step Python parameter path ('step') give the same
+    mesh force history (max difference < 1e-5 of the RMS, the Newton tolerance), with TVMS and mesh
+    error, linear law and contact law (the flanks separate); both within 1 % of the RMS of the
+    per-iteration Python law."""
+    err = 4 * T / RB1 / 9.3e8 if contact else 5e-6
+    law = dataclasses.replace(LAW, error_amplitude=err, contact_loss=contact)
+    lin = build_pair(dataclasses.replace(law, contact_loss=False), torque=T, lock_gear=True)
+    F = {}
+    for method in ("step", "symbolic", "python"):
+        m = build_pair(law, method=method, torque=T, lock_gear=True)
+        start_from_static(m, lin)
+        F[method] = run(m, 12 / 1100.0)[1]
+    rms = np.std(F["step"])
+    if contact:
+        assert np.mean(F["symbolic"] == 0.0) > 0.01  # the flanks really separate
+    assert np.max(np.abs(F["symbolic"] - F["step"])) < 1e-5 * rms
+    assert np.max(np.abs(F["symbolic"] - F["python"])) < 0.01 * np.std(F["python"])
+
+
+def test_symbolic_mesh_has_no_per_step_function():
+    """The C++ path registers no per-step Python function for the mesh, only the pinion's spin
+    variables (one set per node, shared)."""
+    m = build_pair(LAW, method="symbolic", torque=T, lock_gear=True)
+    upd = step_updater(m["mbs"])
+    assert len(upd._functions) == 0 and len(upd) == 1
+    v = upd.spin_variables(m["mbs"], m["node0"])
+    assert v.values()[1] == pytest.approx(W_2000)
