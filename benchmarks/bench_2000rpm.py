@@ -1,7 +1,7 @@
 """Speed of the default power train at 2000 r/min: FFRF vs rotor vs rigid shafts vs Python mesh law.
 
     python benchmarks/bench_2000rpm.py [--t-end 0.01] [--repeat 1] [--cases ffrf rotor rigid ffrf-python rotor-python]
-                                       [--baseline] [--step 1e-5]
+                                       [--baseline] [--step 1e-5] [--against REV]
 
 Each case is the default train (``load_train()``, ``ModelOptions()``) solved
 with ``exudyn_model.system.simulate.run`` (static preload, h = 1e-5 s, generalized-
@@ -25,6 +25,11 @@ case into the next:
   ffrf-full-boundary  (only with --baseline) FFRF with the classic Craig-Bampton basis
                ([fe] boundary = "full": six static modes at every seat) instead of "loaded"
 
+``--against REV`` also runs every case with the code of git revision REV (a temporary
+``git worktree`` of it, removed afterwards; the measuring code is this file in both), the two
+checkouts alternating in each repeat, so both see the same machine load; the table then has
+a row "case@REV" per case and the ratio of the CPU times.
+
 Printed per case: steps/s (wall and CPU time of SolveDynamic), wall seconds
 per simulated second, Newton iterations per step, steps per Jacobian, build
 and preload time, peak resident memory (``resource.getrusage``). Best of
@@ -34,16 +39,20 @@ hand; prints a table, asserts nothing. docs/performance.md has the numbers.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
+from pathlib import Path
+import shutil
 import subprocess
 import sys
+import tempfile
 import time
-from pathlib import Path
 
 for _v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_v, "1")
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+CHECKOUT_ENV = "BENCH_CHECKOUT"  # the checkout whose packages a worker imports (--against)
+sys.path.insert(0, os.environ.get(CHECKOUT_ENV) or str(Path(__file__).resolve().parents[1]))
 
 CASES = ("ffrf", "rotor", "rigid", "ffrf-python", "rotor-python", "rotor-linear")
 OPTIONAL_CASES = ("rigid-linear", "ffrf-linear")
@@ -105,9 +114,12 @@ def worker(case: str, t_end: float, step: float) -> dict:
         _patch_baseline()
     if case.endswith("-python"):
         import functools
-        import exudyn_model.gears.mesh as mc
+        import exudyn_model.system.build as build
 
-        mc.add_gear_mesh = functools.partial(mc.add_gear_mesh, method="python")
+        if hasattr(build, "LAW_METHOD"):
+            build.LAW_METHOD = "python"
+        else:  # before the laws moved into C++: build calls add_gear_mesh without a method
+            build.add_gear_mesh = functools.partial(build.add_gear_mesh, method="python")
     timing = {}
     solve_dynamic = exu.MainSystem.SolveDynamic
 
@@ -141,9 +153,13 @@ def worker(case: str, t_end: float, step: float) -> dict:
                 peak_mb=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0)
 
 
-def run_case(case: str, t_end: float, step: float) -> dict:
+def run_case(case: str, t_end: float, step: float, checkout: str | None = None) -> dict:
     cmd = [sys.executable, __file__, "--worker", case, "--t-end", repr(t_end), "--step", repr(step)]
-    out = subprocess.run(cmd, capture_output=True, text=True)
+    env = dict(os.environ)
+    if checkout:
+        env[CHECKOUT_ENV] = checkout
+        env["PYTHONPATH"] = checkout + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
+    out = subprocess.run(cmd, capture_output=True, text=True, env=env)
     for line in reversed(out.stdout.splitlines()):
         if line.startswith("{"):
             return json.loads(line)
@@ -157,21 +173,16 @@ def main(argv=None) -> None:
     p.add_argument("--repeat", type=int, default=1, help="runs per case, best is reported")
     p.add_argument("--cases", nargs="+", default=list(CASES), choices=CASES + OPTIONAL_CASES + BASELINE_CASES)
     p.add_argument("--baseline", action="store_true", help="also run the pre-fix FFRF configurations (ffrf-interface, ffrf-full-boundary)")
+    p.add_argument("--against", metavar="REV", help="also run every case with git revision REV (a temporary "
+                   "worktree), alternating with this checkout")
     p.add_argument("--worker", help=argparse.SUPPRESS)
     a = p.parse_args(argv)
     if a.worker:
         print(json.dumps(worker(a.worker, a.t_end, a.step)))
         return
     cases = list(a.cases) + [c for c in BASELINE_CASES if a.baseline and c not in a.cases]
-    rows = []
-    for case in cases:
-        best = None
-        for _ in range(max(1, a.repeat)):
-            r = run_case(case, a.t_end, a.step)
-            if best is None or r["cpu"] < best["cpu"]:
-                best = r
-        rows.append(best)
-        print(f"  {case}: done ({best['wall']:.1f} s solve)", file=sys.stderr, flush=True)
+    with _worktree(a.against) as other:
+        rows = _measure(cases, a, other)
     head = (f"{'case':18s} {'steps/s':>8s} {'steps/s':>8s} {'wall s':>8s} {'it/':>5s} {'steps/':>7s} "
             f"{'build':>6s} {'preload':>7s} {'peak':>7s}")
     print(f"default train, 2000 r/min, h = {a.step:g} s, {a.t_end:g} s simulated, one thread")
@@ -183,6 +194,12 @@ def main(argv=None) -> None:
               f"{r['steps_per_jac']:7.1f} {r['build']:6.1f} {r['preload']:7.1f} {r['peak_mb']:7.0f}"
               + ("" if r["completed"] else "  (did not complete)"))
     by = {r["case"]: r for r in rows}
+    if a.against:
+        for case in cases:
+            o = by.get(f"{case}@{a.against}")
+            if o and case in by:
+                print(f"{case}: {a.against} / this checkout CPU time {o['cpu'] / by[case]['cpu']:.2f} x "
+                      f"(wall: {o['wall'] / by[case]['wall']:.2f} x)")
     if "ffrf" in by and "rigid" in by:
         print(f"FFRF / rigid wall time: {by['ffrf']['wall'] / by['rigid']['wall']:.1f} x "
               f"(CPU: {by['ffrf']['cpu'] / by['rigid']['cpu']:.1f} x)")
@@ -195,6 +212,41 @@ def main(argv=None) -> None:
                   f"(wall: {by[kind]['wall'] / by[kind + '-linear']['wall']:.2f} x)")
     if "ffrf" in by and "ffrf-interface" in by:
         print(f"speed-up of the fix (CPU): {by['ffrf-interface']['cpu'] / by['ffrf']['cpu']:.2f} x")
+
+
+def _measure(cases, a, other) -> list:
+    """Best-of-repeat rows of every case (and of every case at --against, alternating)."""
+    sides = [(None, "")] + ([(other, f"@{a.against}")] if other else [])
+    best = {}
+    for case in cases:
+        for _ in range(max(1, a.repeat)):
+            for checkout, suffix in sides:
+                r = run_case(case, a.t_end, a.step, checkout)
+                r["case"] = case + suffix
+                if r["case"] not in best or r["cpu"] < best[r["case"]]["cpu"]:
+                    best[r["case"]] = r
+        print(f"  {case}: done ({best[case]['wall']:.1f} s solve)", file=sys.stderr, flush=True)
+    rows = []
+    for case in cases:
+        rows += [best[case + suffix] for _, suffix in sides]
+    return rows
+
+
+@contextlib.contextmanager
+def _worktree(rev):
+    """A temporary detached git worktree of `rev` (None: no worktree), removed on exit."""
+    if not rev:
+        yield None
+        return
+    repo = Path(__file__).resolve().parents[1]
+    path = Path(tempfile.mkdtemp(prefix="bench_against_"))
+    subprocess.run(["git", "-C", str(repo), "worktree", "add", "--detach", str(path), rev], check=True,
+                   capture_output=True)
+    try:
+        yield str(path)
+    finally:
+        subprocess.run(["git", "-C", str(repo), "worktree", "remove", "--force", str(path)], capture_output=True)
+        shutil.rmtree(path, ignore_errors=True)
 
 
 if __name__ == "__main__":

@@ -56,6 +56,7 @@ def _with_ripple(mbs, bearing: Bearing, springs, spin_node) -> Bearing:
         upd = RippleUpdate(mbs, bearing, springs, spin_node)
         upd.apply(mbs, upd.phase0(mbs))
         step_updater(mbs).add(upd)
+        bearing.ripple = upd
     return bearing
 
 

@@ -20,7 +20,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Protocol
 
-from exudyn.itemInterface import LoadTorqueVector
+import exudyn as exu
+from exudyn.advancedUtilities import CreateSymbolicUserFunction
+from exudyn.itemInterface import LoadTorqueVector, SensorBody, SensorObject
 import numpy as np
 
 from exudyn_model.config import parts as tp
@@ -28,7 +30,7 @@ from exudyn_model.engine.coupled import add_coupled_engine
 from exudyn_model.engine.coupling import EngineTorqueSeries, two_stage_series
 from exudyn_model.engine.flexible_coupling import coupling_load, coupling_torque
 from exudyn_model.engine.inertia import add_engine_body, engine_inertia
-from exudyn_model.mbs.stepping import SpinReader, step_updater
+from exudyn_model.mbs.stepping import SpinReader, keep_alive, step_updater
 from exudyn_model.physics.engine_orders import torque_fourier
 from exudyn_model.physics.indicator import default_indicator
 
@@ -70,7 +72,19 @@ class EngineAndGovernor:
         self.integral = 0.0
         self.t_last = 0.0
         self.static = False  # True during the static preload: apply the mean torque T0 only
-        self.log_t, self.log_T, self.log_applied, self.log_force = [], [], [], []
+        self._log_t, self._log_T, self.log_applied, self._log_force = [], [], [], []
+
+    @property
+    def log_t(self) -> list:
+        return self._log_t
+
+    @property
+    def log_T(self) -> list:
+        return self._log_T
+
+    @property
+    def log_force(self) -> list:
+        return self._log_force
 
     def engine_torque(self, theta):
         """T(theta) [N m] of the series at crank angle theta [rad]."""
@@ -79,10 +93,10 @@ class EngineAndGovernor:
         ph = self.k * theta
         return self.t0 + float(np.cos(ph) @ self.a + np.sin(ph) @ self.b)
 
-    def __call__(self, mbs, t_end, h):
-        if self.static:
-            mbs.SetLoadParameter(self.load, "loadVector", [0.0, 0.0, self.sense * self.t0])
-            return
+    def governor(self, mbs, t_end, h):
+        """(theta, governor torque [N m], dynamic): the crank angle where the series is evaluated
+        (the predicted end-of-step angle theta + h w in a resolved time step, else the start
+        angle) and -k_p (w - w0) - k_i int (w - w0) dt (rectangle rule over the steps)."""
         th, w = self.reader.angle_rate(mbs)
         th, w = self.sense * th, self.sense * w
         dynamic = 0 < h and abs(h * w) < 1.0
@@ -93,13 +107,90 @@ class EngineAndGovernor:
             self.t_last = t_end
         else:
             err = w - self.w0
-        T = self.engine_torque(th) - self.kp * err - self.ki * self.integral
+        return th, -self.kp * err - self.ki * self.integral, dynamic
+
+    def __call__(self, mbs, t_end, h):
+        if self.static:
+            mbs.SetLoadParameter(self.load, "loadVector", [0.0, 0.0, self.sense * self.t0])
+            return
+        th, g, dynamic = self.governor(mbs, t_end, h)
+        T = self.engine_torque(th) + g
         mbs.SetLoadParameter(self.load, "loadVector", [0.0, 0.0, self.sense * T])
         if dynamic:
-            self.log_t.append(t_end - h)
-            self.log_T.append(coupling_torque(mbs, self.coupling, self.sense))
-            self.log_force.append(coupling_load(mbs, self.coupling, self.engine_marker))
+            self._log_t.append(t_end - h)
+            self._log_T.append(coupling_torque(mbs, self.coupling, self.sense))
+            self._log_force.append(coupling_load(mbs, self.coupling, self.engine_marker))
         self.log_applied.append(T)
+
+
+class SymbolicEngineAndGovernor(EngineAndGovernor):
+    """:class:`EngineAndGovernor` with the torque series in C++: the load's symbolic
+    loadVectorUserFunction returns loadVector + [0, 0, sense (on sum_n a_n cos(n theta / 2) +
+    b_n sin(n theta / 2) + g)] (loadVector = [0, 0, sense T0]), with theta, the governor torque g
+    and on (0 in the static preload) named symbolic variables that the per-step governor sets
+    (three variable writes, no series in Python, no load-parameter write). The coupling torque and
+    load (log_T, log_force) come from sensors at the output times instead of reads at the start
+    of every step: the same states (a step's start is the previous step's end), so the same values
+    at the output times. log_applied stays empty."""
+
+    def __init__(self, mbs, load, reader, series, sense, J_eq, speed, governor_time, governor_integral_time,
+                 coupling, engine_marker):
+        super().__init__(load, reader, series, sense, J_eq, speed, governor_time, governor_integral_time,
+                         coupling, engine_marker)
+        esym = exu.symbolic
+        tag = f"engine_load{int(load)}"
+        self.theta = esym.Real(f"{tag}_theta", 0.0)
+        self.g = esym.Real(f"{tag}_governor", 0.0)
+        self.on = esym.Real(f"{tag}_on", 0.0)  # the mean torque only until the first step
+        mbs.SetLoadParameter(load, "loadVector", [0.0, 0.0, sense * self.t0])
+
+        def uf(mbs, t, loadVector):
+            T = self.g
+            for k, a, b in zip(self.k, self.a, self.b):
+                ph = esym.Real(float(k)) * self.theta
+                T = T + self.on * (esym.Real(float(a)) * esym.cos(ph) + esym.Real(float(b)) * esym.sin(ph))
+            return [loadVector[0], loadVector[1], loadVector[2] + esym.Real(float(sense)) * T]
+
+        self.function = CreateSymbolicUserFunction(mbs, uf, "loadVectorUserFunction", load)
+        mbs.SetLoadParameter(load, "loadVectorUserFunction", self.function)
+        keep_alive(mbs, self.function)
+        OV = exu.OutputVariableType
+        body = mbs.GetMarker(engine_marker)["bodyNumber"]
+        self._mbs = mbs
+        self.sensors = [mbs.AddSensor(SensorObject(objectNumber=coupling, outputVariableType=ov, storeInternal=True))
+                        for ov in (OV.TorqueLocal, OV.ForceLocal)]
+        self.sensors.append(mbs.AddSensor(SensorBody(bodyNumber=body, outputVariableType=OV.RotationMatrix,
+                                                     storeInternal=True)))
+
+    def _stored(self, i) -> np.ndarray:
+        try:
+            d = np.array(self._mbs.GetSensorStoredData(self.sensors[i]), dtype=float, copy=True)
+        except Exception:  # nothing stored yet (before a solve)
+            return np.zeros((0, 4 if i < 2 else 10))
+        return d if d.ndim == 2 else np.zeros((0, 4 if i < 2 else 10))
+
+    @property
+    def log_t(self) -> list:
+        return self._stored(0)[:, 0].tolist()
+
+    @property
+    def log_T(self) -> list:
+        return (-self.sense * self._stored(0)[:, 3]).tolist()
+
+    @property
+    def log_force(self) -> np.ndarray:
+        F, A = self._stored(1)[:, 1:4], self._stored(2)[:, 1:10].reshape(-1, 3, 3)
+        return np.einsum("nij,nj->ni", A, F) if len(F) == len(A) else np.zeros((0, 3))
+
+    def __call__(self, mbs, t_end, h):
+        if self.static:
+            self.on.SetValue(0.0)
+            self.g.SetValue(0.0)
+            return
+        th, g, _ = self.governor(mbs, t_end, h)
+        self.theta.SetValue(th)
+        self.g.SetValue(g)
+        self.on.SetValue(1.0)
 
 
 class EngineDrive(Protocol):
@@ -134,9 +225,9 @@ class AnalyticDrive:
         body = add_engine_body(mbs, shaft_in.seat_position(seat), model.op.shaft_speeds[shaft_in.name],
                                engine_inertia(train), seat_marker, train.coupling)
         load = mbs.AddLoad(LoadTorqueVector(markerNumber=body.marker, loadVector=[0.0, 0.0, sense * series[0]]))
-        ctrl = EngineAndGovernor(load, SpinReader(mbs, body.node), series, sense, J_train + body.inertia.total,
-                                 model.op.engine_speed, o.governor_time, o.governor_integral_time,
-                                 coupling=body.coupling, engine_marker=body.marker)
+        ctrl = SymbolicEngineAndGovernor(mbs, load, SpinReader(mbs, body.node), series, sense,
+                                         J_train + body.inertia.total, model.op.engine_speed, o.governor_time,
+                                         o.governor_integral_time, coupling=body.coupling, engine_marker=body.marker)
         step_updater(mbs).add(ctrl)
         meta = {**body.meta, "J_eq_kgm2": float(ctrl.J_eq), "coupling_params_SI": vars(train.coupling).copy(),
                 **self.meta(series, precomputed)}

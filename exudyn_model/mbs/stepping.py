@@ -68,6 +68,10 @@ class StepUpdater:
             raise ValueError("StepUpdater.add: function must be callable")
         self._functions.append(function)
 
+    def remove(self, function) -> None:
+        """Unregister `function` (e.g. a per-step update whose law moved into C++)."""
+        self._functions.remove(function)
+
     def __len__(self) -> int:
         return len(self._functions) + len(self._spins)
 

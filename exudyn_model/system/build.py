@@ -29,7 +29,7 @@ from exudyn.itemInterface import (MarkerNodeCoordinate, NodePointGround, ObjectC
                                   SensorNode)
 import numpy as np
 
-from exudyn_model.bearings.base import add_bearing_sensor
+from exudyn_model.bearings.base import add_bearing_sensor, symbolic_ripple
 from exudyn_model.bearings.connector import add_bearing, bearing_model
 from exudyn_model.bearings.law import BearingLaw
 from exudyn_model.bearings.train_law import train_bearing_law
@@ -80,6 +80,10 @@ class TrainModel:
 # single-flank composite tolerance f_i' (ISO 1328-1:1995 = GB/T 10095.1), e_r = combined f_i' / 2 along
 # the line of action (physics.mesh_error; docs/gear_accuracy.md)
 MESH_ERROR_TOLERANCE = {"tolerance": "f_i'", "edition": "1995", "combination": "rss"}
+# how the mesh and bearing-ripple laws run in the step: "symbolic" = in C++ (gears.symbolic_law,
+# bearings.base.SymbolicRipple; no per-step Python), "step" = per-step Python parameter writes,
+# "python" (meshes only) = the per-Newton-iteration Python reference (docs/performance.md)
+LAW_METHOD = "symbolic"
 
 
 def build_train(train: TrainParams, options: ModelOptions = ModelOptions(), progress=None,
@@ -144,7 +148,7 @@ def build_train(train: TrainParams, options: ModelOptions = ModelOptions(), prog
                       contact_smoothing=options.contact_smoothing)
         geo = MeshGeometry(pair.pinion.base_radius, pair.gear.base_radius, pair.working_pressure_angle,
                            drive_sense=op.pairs[spec.name].drive_sense)
-        mesh = add_gear_mesh(mbs, gp_.node, gg_.node, law, geo)
+        mesh = add_gear_mesh(mbs, gp_.node, gg_.node, law, geo, method=LAW_METHOD)
         model.meshes[spec.name] = mesh
         for key, sn in add_mesh_sensors(mbs, mesh).items():
             model.sensors[f"mesh:{spec.name}:{key}"] = sn
@@ -166,6 +170,8 @@ def build_train(train: TrainParams, options: ModelOptions = ModelOptions(), prog
         rigid_marker = bearing_model(law).seat_marker == "rigid"
         seat = body.seat_markers[bm.seat] if rigid_marker else body.seat_position_markers[bm.seat]
         brg = add_bearing(mbs, seat, law, spin_node=body.frame_node)
+        if LAW_METHOD == "symbolic":
+            symbolic_ripple(mbs, brg)
         add_bearing_sensor(mbs, brg)
         model.bearings[bm.name] = brg
     # engine torque + governor on the coupling seat of the input shaft, road load on the output shaft

@@ -78,3 +78,48 @@ def test_symbolic_mesh_has_no_per_step_function():
     assert len(upd._functions) == 0 and len(upd) == 1
     v = upd.spin_variables(m["mbs"], m["node0"])
     assert v.values()[1] == pytest.approx(W_2000)
+
+
+@pytest.mark.parametrize("angle_based", [False, True])
+def test_symbolic_ripple_matches_step_path(angle_based):
+    """Ball-pass ripple in C++ (bearings.base.SymbolicRipple) against the per-step Python update
+    (RippleUpdate: r(phi) written into stiffness and damping): a spinning rigid shaft (Euler
+    parameters, unwrapped angle) on a locating and a free bearing under a lateral and an axial
+    load; the support forces agree to the Newton tolerance (1e-6 of their peak), while the
+    ripple moves them by > 1 % (so the comparison can fail)."""
+    from exudyn.itemInterface import LoadForceVector, MarkerBodyPosition
+    from exudyn.utilities import InertiaCylinder
+
+    from exudyn_model.bearings.base import add_bearing_sensor, support_force, symbolic_ripple
+    from exudyn_model.bearings.connector import add_bearing
+    from exudyn_model.bearings.law import BearingLaw
+    from tests.connectors.test_connectors import RHO, settings
+
+    out = {}
+    for method in ("none", "step", "symbolic"):
+        SC = exu.SystemContainer()
+        mbs = SC.AddSystem()
+        rb = mbs.CreateRigidBody(inertia=InertiaCylinder(RHO, 0.3, 0.05, axis=2), initialAngularVelocity=[0, 0, W_2000],
+                                 returnDict=True, nodeType=exu.NodeType.RotationEulerParameters)
+        kw = dict(ball_pass_order=6.4) if angle_based else dict(ball_pass_frequency=213.0)
+        amps = (0.05, 0.01) if method != "none" else (0.0, 0.0)
+        brs = []
+        for zb, loc in ((-0.1, True), (0.1, False)):
+            mk = mbs.AddMarker(MarkerBodyPosition(bodyNumber=rb["bodyNumber"], localPosition=[0, 0, zb]))
+            law = BearingLaw(kxx=3e8, kyy=2e8, cxx=1e3, cyy=1e3, locating=loc, kzz=1e8 if loc else 0.0,
+                             ripple_amplitudes=amps, ripple_phases=(0.3, 0.0), **(kw if method != "none" else {}))
+            br = add_bearing(mbs, mk, law, spin_node=rb["nodeNumber"])
+            add_bearing_sensor(mbs, br)
+            if method == "symbolic":
+                assert symbolic_ripple(mbs, br)
+            brs.append(br)
+        mc = mbs.AddMarker(MarkerBodyPosition(bodyNumber=rb["bodyNumber"], localPosition=[0, 0, 0.03]))
+        mbs.AddLoad(LoadForceVector(markerNumber=mc, loadVector=[2e4, -1e4, 5e3]))
+        mbs.Assemble()
+        mbs.SolveDynamic(settings(0.01), autoAssemble=False)
+        out[method] = np.hstack([support_force(mbs, b)[:, 1:] for b in brs])
+        if method == "symbolic":
+            assert len(step_updater(mbs)._functions) == 0
+    peak = np.max(np.abs(out["step"]))
+    assert np.max(np.abs(out["step"] - out["none"])) > 0.01 * peak
+    assert np.max(np.abs(out["symbolic"] - out["step"])) < 1e-6 * peak
