@@ -118,66 +118,53 @@ class RippleUpdate:
         self.apply(mbs, phase)
 
 
-class SymbolicRipple:
-    """The ripple law of :class:`RippleUpdate` in C++: each Cartesian spring-damper of the bearing
-    gets a symbolic springForceUserFunction
+class SymbolicRipple(RippleUpdate):
+    """:class:`RippleUpdate` whose factor r(phi) goes to C++ as one symbolic variable: each
+    Cartesian spring-damper of the bearing gets the symbolic springForceUserFunction
 
-        F_i = r(phi) (k_i (d_i - offset_i) + c_i v_i),   r(phi) = 1 + sum_n a_n cos(n phi + psi_n)
+        F_i = r (k_i (d_i - offset_i) + c_i v_i)
 
-    (bearings.law.ripple_factor) with phi = 2 pi f_bp t (time-based) or phi = order (theta + h w)
-    of the spin node's SpinVariables (angle-based; the increment dropped beyond a quarter ripple
-    cycle, as in RippleUpdate), so the step has no Python and no parameter write for it. The
-    spring parameters keep the nominal k, c."""
+    (k, c nominal, kept in the spring's parameters), and the per step update writes r once
+    (same phase as RippleUpdate) instead of stiffness and damping of every spring."""
 
     def __init__(self, mbs, bearing: Bearing, update: RippleUpdate):
-        self.law = bearing.law
-        self.spin = None if update.reader is None else step_updater(mbs).spin_variables(mbs, update.reader.node)
+        self.__dict__.update(update.__dict__)
+        self.r = exu.symbolic.Real(f"ripple{int(bearing.obj)}_r", 1.0)
         self.functions = []
-        for o, k, c in update.items:
+        for o, k, c in self.items:
             mbs.SetObjectParameter(o, "stiffness", list(k))
             mbs.SetObjectParameter(o, "damping", list(c))
             f = CreateSymbolicUserFunction(mbs, self._function(k, c), "springForceUserFunction", o)
             mbs.SetObjectParameter(o, "springForceUserFunction", f)
             keep_alive(mbs, f)
             self.functions.append(f)
-
-    def factor(self, t):
-        """r(phi) as an expression (t: the user function's time argument)."""
-        esym = exu.symbolic
-        law = self.law
-        if self.spin is None:
-            phase = esym.Real(2.0 * math.pi * law.ball_pass_frequency) * t
-        else:
-            order = esym.Real(law.ball_pass_order)
-            inc = self.spin.increment
-            inc = esym.IfThenElse(esym.abs(order * inc) > esym.Real(0.5 * math.pi), esym.Real(0.0), inc)
-            phase = order * (self.spin.theta + inc)
-        r = esym.Real(1.0)
-        for n, (a, p) in enumerate(zip(law.ripple_amplitudes, law.ripple_phases), start=1):
-            r = r + esym.Real(a) * esym.cos(esym.Real(n) * phase + esym.Real(p))
-        return r
+        self.apply(mbs, self.phase0(mbs))
 
     def _function(self, k, c):
-        esym = exu.symbolic
+        esym, r = exu.symbolic, self.r
 
         def uf(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset):
-            r = self.factor(t)
             return [r * (esym.Real(k[i]) * (displacement[i] - offset[i]) + esym.Real(c[i]) * velocity[i])
                     for i in range(3)]
 
         return uf
 
+    def apply(self, mbs, phase):
+        self.r.SetValue(self.factor(phase))
+
 
 def symbolic_ripple(mbs, bearing: Bearing) -> bool:
-    """Move the bearing's per-step ripple update (a :class:`RippleUpdate` on Cartesian
-    spring-dampers) into C++ (:class:`SymbolicRipple`); returns False (and changes nothing) for
+    """Replace the bearing's per-step ripple update (a :class:`RippleUpdate` on Cartesian
+    spring-dampers) by a :class:`SymbolicRipple`; returns False (and changes nothing) for
     a bearing without one, or with another update (the 6x6 matrix bushing's)."""
     upd = bearing.ripple
     if type(upd) is not RippleUpdate or any(
             mbs.GetObject(o)["objectType"] != "ConnectorCartesianSpringDamper" for o in bearing.objects):
         return False
-    step_updater(mbs).remove(upd)
+    updater = step_updater(mbs)
+    updater.remove(upd)
     bearing.ripple = SymbolicRipple(mbs, bearing, upd)
+    updater.add(bearing.ripple)
     return True
 
 

@@ -21,7 +21,6 @@ from dataclasses import dataclass, field
 from typing import Protocol
 
 import exudyn as exu
-from exudyn.advancedUtilities import CreateSymbolicUserFunction
 from exudyn.itemInterface import LoadTorqueVector, SensorBody, SensorObject
 import numpy as np
 
@@ -30,7 +29,7 @@ from exudyn_model.engine.coupled import add_coupled_engine
 from exudyn_model.engine.coupling import EngineTorqueSeries, two_stage_series
 from exudyn_model.engine.flexible_coupling import coupling_load, coupling_torque
 from exudyn_model.engine.inertia import add_engine_body, engine_inertia
-from exudyn_model.mbs.stepping import SpinReader, keep_alive, step_updater
+from exudyn_model.mbs.stepping import SpinReader, step_updater
 from exudyn_model.physics.engine_orders import torque_fourier
 from exudyn_model.physics.indicator import default_indicator
 
@@ -117,57 +116,43 @@ class EngineAndGovernor:
         T = self.engine_torque(th) + g
         mbs.SetLoadParameter(self.load, "loadVector", [0.0, 0.0, self.sense * T])
         if dynamic:
-            self._log_t.append(t_end - h)
-            self._log_T.append(coupling_torque(mbs, self.coupling, self.sense))
-            self._log_force.append(coupling_load(mbs, self.coupling, self.engine_marker))
+            self.log(mbs, t_end - h)
         self.log_applied.append(T)
 
+    def log(self, mbs, t):
+        """Record the coupling torque and load of the start-of-step state (time t)."""
+        self._log_t.append(t)
+        self._log_T.append(coupling_torque(mbs, self.coupling, self.sense))
+        self._log_force.append(coupling_load(mbs, self.coupling, self.engine_marker))
 
-class SymbolicEngineAndGovernor(EngineAndGovernor):
-    """:class:`EngineAndGovernor` with the torque series in C++: the load's symbolic
-    loadVectorUserFunction returns loadVector + [0, 0, sense (on sum_n a_n cos(n theta / 2) +
-    b_n sin(n theta / 2) + g)] (loadVector = [0, 0, sense T0]), with theta, the governor torque g
-    and on (0 in the static preload) named symbolic variables that the per-step governor sets
-    (three variable writes, no series in Python, no load-parameter write). The coupling torque and
-    load (log_T, log_force) come from sensors at the output times instead of reads at the start
-    of every step: the same states (a step's start is the previous step's end), so the same values
-    at the output times. log_applied stays empty."""
 
-    def __init__(self, mbs, load, reader, series, sense, J_eq, speed, governor_time, governor_integral_time,
-                 coupling, engine_marker):
-        super().__init__(load, reader, series, sense, J_eq, speed, governor_time, governor_integral_time,
-                         coupling, engine_marker)
-        esym = exu.symbolic
-        tag = f"engine_load{int(load)}"
-        self.theta = esym.Real(f"{tag}_theta", 0.0)
-        self.g = esym.Real(f"{tag}_governor", 0.0)
-        self.on = esym.Real(f"{tag}_on", 0.0)  # the mean torque only until the first step
-        mbs.SetLoadParameter(load, "loadVector", [0.0, 0.0, sense * self.t0])
+class SensorLogGovernor(EngineAndGovernor):
+    """:class:`EngineAndGovernor` whose coupling torque and load (log_t, log_T, log_force) come
+    from three sensors (the coupling's TorqueLocal and ForceLocal, the engine body's rotation) at
+    the output times instead of three output reads at the start of every step: the same states
+    (a step's start is the previous step's end), hence the same values at the output times, and
+    the per-step Python is the torque series and one load write."""
 
-        def uf(mbs, t, loadVector):
-            T = self.g
-            for k, a, b in zip(self.k, self.a, self.b):
-                ph = esym.Real(float(k)) * self.theta
-                T = T + self.on * (esym.Real(float(a)) * esym.cos(ph) + esym.Real(float(b)) * esym.sin(ph))
-            return [loadVector[0], loadVector[1], loadVector[2] + esym.Real(float(sense)) * T]
-
-        self.function = CreateSymbolicUserFunction(mbs, uf, "loadVectorUserFunction", load)
-        mbs.SetLoadParameter(load, "loadVectorUserFunction", self.function)
-        keep_alive(mbs, self.function)
+    def __init__(self, mbs, *args, **kwargs):
+        super().__init__(*args, **kwargs)
         OV = exu.OutputVariableType
-        body = mbs.GetMarker(engine_marker)["bodyNumber"]
         self._mbs = mbs
-        self.sensors = [mbs.AddSensor(SensorObject(objectNumber=coupling, outputVariableType=ov, storeInternal=True))
-                        for ov in (OV.TorqueLocal, OV.ForceLocal)]
+        self.sensors = [mbs.AddSensor(SensorObject(objectNumber=self.coupling, outputVariableType=ov,
+                                                   storeInternal=True)) for ov in (OV.TorqueLocal, OV.ForceLocal)]
+        body = mbs.GetMarker(self.engine_marker)["bodyNumber"]
         self.sensors.append(mbs.AddSensor(SensorBody(bodyNumber=body, outputVariableType=OV.RotationMatrix,
                                                      storeInternal=True)))
 
-    def _stored(self, i) -> np.ndarray:
+    def log(self, mbs, t):
+        pass
+
+    def _stored(self, i: int) -> np.ndarray:
+        width = 4 if i < 2 else 10
         try:
             d = np.array(self._mbs.GetSensorStoredData(self.sensors[i]), dtype=float, copy=True)
         except Exception:  # nothing stored yet (before a solve)
-            return np.zeros((0, 4 if i < 2 else 10))
-        return d if d.ndim == 2 else np.zeros((0, 4 if i < 2 else 10))
+            return np.zeros((0, width))
+        return d if d.ndim == 2 and d.shape[1] == width else np.zeros((0, width))
 
     @property
     def log_t(self) -> list:
@@ -181,16 +166,6 @@ class SymbolicEngineAndGovernor(EngineAndGovernor):
     def log_force(self) -> np.ndarray:
         F, A = self._stored(1)[:, 1:4], self._stored(2)[:, 1:10].reshape(-1, 3, 3)
         return np.einsum("nij,nj->ni", A, F) if len(F) == len(A) else np.zeros((0, 3))
-
-    def __call__(self, mbs, t_end, h):
-        if self.static:
-            self.on.SetValue(0.0)
-            self.g.SetValue(0.0)
-            return
-        th, g, _ = self.governor(mbs, t_end, h)
-        self.theta.SetValue(th)
-        self.g.SetValue(g)
-        self.on.SetValue(1.0)
 
 
 class EngineDrive(Protocol):
@@ -225,9 +200,9 @@ class AnalyticDrive:
         body = add_engine_body(mbs, shaft_in.seat_position(seat), model.op.shaft_speeds[shaft_in.name],
                                engine_inertia(train), seat_marker, train.coupling)
         load = mbs.AddLoad(LoadTorqueVector(markerNumber=body.marker, loadVector=[0.0, 0.0, sense * series[0]]))
-        ctrl = SymbolicEngineAndGovernor(mbs, load, SpinReader(mbs, body.node), series, sense,
-                                         J_train + body.inertia.total, model.op.engine_speed, o.governor_time,
-                                         o.governor_integral_time, coupling=body.coupling, engine_marker=body.marker)
+        ctrl = SensorLogGovernor(mbs, load, SpinReader(mbs, body.node), series, sense, J_train + body.inertia.total,
+                                 model.op.engine_speed, o.governor_time, o.governor_integral_time,
+                                 coupling=body.coupling, engine_marker=body.marker)
         step_updater(mbs).add(ctrl)
         meta = {**body.meta, "J_eq_kgm2": float(ctrl.J_eq), "coupling_params_SI": vars(train.coupling).copy(),
                 **self.meta(series, precomputed)}

@@ -27,10 +27,10 @@ and velocityOffset (= de/dt) once per time step at the predicted end-of-step
 pinion angle, the Newton iteration stays in C++; the contact law
 (mesh_law module docstring) is a symbolic (C++) user function on top. Method
 'python' evaluates the whole law in a Python user function in every Newton
-iteration (reference, slow). Method 'symbolic' (the train's) evaluates the whole law, stiffness
-and error included, as a symbolic (C++) user function of the pinion's per-step SpinVariables
-(exudyn_model.gears.symbolic_law): the same predicted end-of-step phase as 'step', with no
-parameter writes and no Python in the step. The gear nodes must be ``NodeRigidBodyRxyz``
+iteration (reference, slow). Method 'symbolic' (the train's) evaluates k, e, de/dt per step as
+'step' does, but hands them to symbolic (C++) flank laws as three symbolic variables shared by
+both flanks (exudyn_model.gears.symbolic_law) instead of six parameter writes, and the linear law
+too is a symbolic function. The gear nodes must be ``NodeRigidBodyRxyz``
 (spin = coordinate 5); the connector only needs those nodes, so it works for
 gears on rigid, rotor and FFRF shafts.
 
@@ -58,7 +58,7 @@ import numpy as np
 
 from exudyn_model.gears.law import (MeshGeometry, MeshLaw, _harmonics, _k_scalar, _prediction, flank_force_scalar,
                                     mesh_error, mesh_error_rate, mesh_stiffness)
-from exudyn_model.gears.symbolic_law import flank_expr, mesh_force_function
+from exudyn_model.gears.symbolic_law import MeshVariables, flank_expr, mesh_force_function
 from exudyn_model.mbs.stepping import SpinReader, keep_alive, step_updater
 from exudyn_model.physics.gear_pair import line_of_action
 
@@ -93,6 +93,7 @@ class GearMesh:
     n_coast: np.ndarray | None = None
     coast_user_function: object = None
     static_function: object = None  # drive-flank function of the static preload (None: Exudyn's linear law)
+    variables: object = None  # MeshVariables of method "symbolic" (k, e, de/dt of the current step)
 
     @property
     def has_coast_flank(self) -> bool:
@@ -140,10 +141,7 @@ def add_gear_mesh(mbs, pinion_node, gear_node, law: MeshLaw, geometry: MeshGeome
                          f"(rb1+rb2)/cos(pressure_angle) = {a_geo:.6g} m")
     n = line_of_action(cvec, geometry.pressure_angle, s)
     states = ((pinion_node, ref1, q01, v01), (gear_node, ref2, q02, v02))
-    th0, w0 = s * (ref1[5] + q01[5]), s * v01[5]  # pinion roll angle and speed
-    k_init = float(mesh_stiffness(law, th0))
-    e_init = float(mesh_error(law, th0))
-    ed_init = float(mesh_error_rate(law, th0, w0))
+    k_init, e_init, ed_init = _initial_coefficients(mbs, pinion_node, law, s)
     spring, aux, cons = _loa_spring(mbs, states, n, s * rb1, s * rb2, k_init, law.damping, e_init, ed_init)
     mesh = GearMesh(law=law, geometry=geometry, pinion_node=pinion_node, gear_node=gear_node,
                     method=method, n=n, spring=spring, aux_nodes=aux, constraints=cons)
@@ -203,16 +201,21 @@ class _MeshStepUpdate:
         self.harm = _harmonics(law)
         self.er, self.phi, self.b = law.error_amplitude, law.error_phase, law.backlash
 
-    def __call__(self, mbs, t, h, configuration=None):
+    def coefficients(self, mbs, h, configuration=None):
+        """(k, e, de/dt) at the predicted end-of-step pinion roll angle (law module)."""
         th, w = self.reader.angle_rate(mbs, configuration)
         th, w = self.sense * th, self.sense * w
         x = self.z * (th + _prediction(h * w, self.z))
         k = _k_scalar(self.k0, self.harm, x)
+        if self.er > 0:
+            return k, self.er * math.sin(x + self.phi), self.er * self.z * w * math.cos(x + self.phi)
+        return k, 0.0, 0.0
+
+    def __call__(self, mbs, t, h, configuration=None):
+        k, e, ed = self.coefficients(mbs, h, configuration)
         set_ = mbs.SetObjectParameter
         set_(self.spring, "stiffness", k)
         if self.er > 0:
-            e = self.er * math.sin(x + self.phi)
-            ed = self.er * self.z * w * math.cos(x + self.phi)
             set_(self.spring, "offset", e)
             set_(self.spring, "velocityOffset", ed)
         if self.coast is not None:
@@ -224,6 +227,18 @@ class _MeshStepUpdate:
     def refresh(self, mbs, configuration):
         """Set the parameters for the state of ``configuration`` (no prediction)."""
         self(mbs, 0.0, 0.0, configuration)
+
+
+class _MeshVariableUpdate(_MeshStepUpdate):
+    """The per-step k, e, de/dt of _MeshStepUpdate written into the mesh's MeshVariables (three
+    symbolic-variable writes for both flanks) instead of the springs' parameters."""
+
+    def __init__(self, mbs, mesh: GearMesh, variables: MeshVariables):
+        super().__init__(mbs, mesh)
+        self.variables = variables
+
+    def __call__(self, mbs, t, h, configuration=None):
+        self.variables.set(*self.coefficients(mbs, h, configuration))
 
 
 def _symbolic_flank(mbs, spring, w):
@@ -251,26 +266,35 @@ def _install_symbolic_contact(mbs, mesh: GearMesh):
 
 
 def _install_symbolic_law(mbs, mesh: GearMesh):
-    """The whole law (k, e, de/dt and the flank law) as symbolic functions of the pinion's
-    SpinVariables (gears.symbolic_law); the static preload uses its linear form."""
-    law, sense = mesh.law, mesh.geometry.drive_sense
-    spin = step_updater(mbs).spin_variables(mbs, mesh.pinion_node)
+    """Flank laws (and the linear law of the static preload) as symbolic functions of the mesh's
+    per-step MeshVariables (gears.symbolic_law), updated by a _MeshVariableUpdate."""
+    law = mesh.law
+    upd = _MeshVariableUpdate(mbs, mesh, None)
+    mesh.variables = upd.variables = MeshVariables(
+        f"mesh{int(mesh.spring)}", *_initial_coefficients(mbs, mesh.pinion_node, law, mesh.geometry.drive_sense))
+    if law.needs_update:
+        step_updater(mbs).add(upd)
 
     def install(spring, flank):
-        f = mesh_force_function(mbs, spring, law, sense, spin, flank)
+        f = mesh_force_function(mbs, spring, law, mesh.variables, flank)
         keep_alive(mbs, f)
+        mbs.SetObjectParameter(spring, "springForceUserFunction", f)
         return f
 
     if not law.contact_loss:
         mesh.user_function = install(mesh.spring, "linear")
-        mbs.SetObjectParameter(mesh.spring, "springForceUserFunction", mesh.user_function)
         return
-    mesh.symbolic = mesh.user_function = install(mesh.spring, "drive")
     mesh.static_function = install(mesh.spring, "linear")
-    mbs.SetObjectParameter(mesh.spring, "springForceUserFunction", mesh.user_function)
+    mesh.symbolic = mesh.user_function = install(mesh.spring, "drive")
     if mesh.has_coast_flank:
         mesh.coast_user_function = install(mesh.coast_spring, "coast")
-        mbs.SetObjectParameter(mesh.coast_spring, "springForceUserFunction", mesh.coast_user_function)
+
+
+def _initial_coefficients(mbs, pinion_node, law: MeshLaw, sense: int):
+    """(k, e, de/dt) of `law` at the pinion's initial roll angle and speed (node parameters)."""
+    ref, q0, v0 = _node_state(mbs, pinion_node)
+    th0, w0 = sense * (ref[5] + q0[5]), sense * v0[5]
+    return float(mesh_stiffness(law, th0)), float(mesh_error(law, th0)), float(mesh_error_rate(law, th0, w0))
 
 
 def linear_for_static(mbs, mesh: GearMesh, linear: bool) -> None:

@@ -1,67 +1,48 @@
-"""The gear-mesh law of exudyn_model.gears.law as Exudyn symbolic (C++) expressions.
+"""The force laws of a gear mesh's flanks as Exudyn symbolic (C++) expressions of per-step variables.
 
-The same equations as the Python law (the reference, exudyn_model.gears.law), written with
-``exudyn.symbolic`` so that Exudyn evaluates them in C++ inside the spring's
-``springForceUserFunction``, in every Newton iteration, with no Python in the step::
+The per-step part of the law (k, e, de/dt of exudyn_model.gears.law at the predicted end-of-step
+pinion angle, the Fourier sums) is evaluated once per step in Python; the part that depends on
+the flank approach is evaluated by Exudyn in C++ in every Newton iteration::
 
-    x = z1 (th1 + dth1)            (dth1 = h w1, or 0 if |z1 h w1| > pi/2: law._prediction)
-    k = k0 + sum_n a_n cos(n x) + b_n sin(n x)
-    e = e_r sin(x + phi),   de/dt = e_r z1 w1 cos(x + phi)
     drive flank:  F = max(k R(p) + c R'(p) p', 0),  p = delta - e,        p' = delta' - de/dt
     coast flank:  the same with p = delta_c - (b - e),  p' = delta_c' + de/dt
     linear law (Eq. 9, and the static preload): F = k (delta - e) + c (delta' - de/dt)
 
-th1, w1 (pinion roll angle and speed: spin times drive sense) and h w1 are the pinion node's
-:class:`exudyn_model.mbs.stepping.SpinVariables`, set once per step at the start-of-step state,
-so x is the predicted end-of-step mesh phase, exactly as in the per-step parameter path
-(gears.mesh, method "step"). The sums use cos(n x) directly where the Python path uses the
-angle-addition recurrence (law._k_scalar): the two agree to round-off (tests/connectors).
+k, e and de/dt enter as the named symbolic variables of :class:`MeshVariables` (one write each
+per step, shared by both flanks), not as spring parameters (one write per parameter and
+flank). Why not the whole law, Fourier sums included, in C++: Exudyn evaluates a symbolic
+expression as a tree without common subexpressions, so the 32-harmonic stiffness and the mesh
+phase inside it are re-evaluated in every use and every Newton iteration; measured 2.5x slower
+in ODE2RHS than the per-step Python (docs/performance.md, "rotor hot path").
 """
 from __future__ import annotations
-
-import math
 
 import exudyn as exu
 from exudyn.advancedUtilities import CreateSymbolicUserFunction
 
-from exudyn_model.gears.law import MeshLaw, _harmonics
+from exudyn_model.gears.law import MeshLaw
 
 
 def _real(x):
     return exu.symbolic.Real(float(x))
 
 
-def mesh_phase(law: MeshLaw, sense: int, spin):
-    """(x, w1): the predicted mesh phase z1 (th1 + dth1) [rad] and the pinion roll speed [rad/s] as
-    expressions of the pinion's SpinVariables `spin` (drive sense `sense` = +-1)."""
-    esym = exu.symbolic
-    z, s = law.z_pinion, float(sense)
-    th = _real(s) * spin.theta
-    d = _real(s) * spin.increment
-    d = esym.IfThenElse(esym.abs(_real(z) * d) <= _real(0.5 * math.pi), d, _real(0.0))
-    return _real(z) * (th + d), _real(s) * spin.omega
+class MeshVariables:
+    """k [N/m], e [m] and de/dt [m/s] of one mesh as named symbolic variables (``exudyn.symbolic.Real``)."""
 
+    def __init__(self, tag: str, k: float, e: float, e_rate: float) -> None:
+        esym = exu.symbolic
+        self.k = esym.Real(f"{tag}_k", float(k))
+        self.e = esym.Real(f"{tag}_e", float(e))
+        self.e_rate = esym.Real(f"{tag}_e_rate", float(e_rate))
 
-def mesh_stiffness_expr(law: MeshLaw, x):
-    """k(x) [N/m] = k0 + sum a_n cos(n x) + b_n sin(n x) (law.mesh_stiffness with x = z1 th1)."""
-    esym = exu.symbolic
-    k = _real(law.k0)
-    for n, (a, b) in enumerate(_harmonics(law), start=1):
-        arg = _real(n) * x
-        if a:
-            k = k + _real(a) * esym.cos(arg)
-        if b:
-            k = k + _real(b) * esym.sin(arg)
-    return k
+    def set(self, k: float, e: float, e_rate: float) -> None:
+        self.k.SetValue(k)
+        self.e.SetValue(e)
+        self.e_rate.SetValue(e_rate)
 
-
-def mesh_error_expr(law: MeshLaw, x, w):
-    """(e, de/dt) [m, m/s] (law.mesh_error, law.mesh_error_rate) at phase x, pinion speed w."""
-    esym = exu.symbolic
-    if law.error_amplitude <= 0:
-        return _real(0.0), _real(0.0)
-    arg = x + _real(law.error_phase)
-    return _real(law.error_amplitude) * esym.sin(arg), _real(law.error_amplitude * law.z_pinion) * w * esym.cos(arg)
+    def values(self) -> tuple[float, float, float]:
+        return self.k.Evaluate(), self.e.Evaluate(), self.e_rate.Evaluate()
 
 
 def flank_expr(k, c, w: float, p, pd):
@@ -82,18 +63,17 @@ def flank_expr(k, c, w: float, p, pd):
 FLANKS = ("drive", "coast", "linear")
 
 
-def mesh_force_function(mbs, spring, law: MeshLaw, sense: int, spin, flank: str = "drive"):
+def mesh_force_function(mbs, spring, law: MeshLaw, variables: MeshVariables, flank: str = "drive"):
     """The symbolic springForceUserFunction of `spring` (a CoordinateSpringDamperExt whose
-    displacement is the flank approach) for `flank`: "drive", "coast" (across the backlash) or
-    "linear" (Eq. 9). Returns the recorded function (keep it alive with the system)."""
+    displacement is the flank approach) for `flank`: "drive", "coast" (across the backlash b) or
+    "linear" (Eq. 9), with k, e, de/dt from `variables`. Returns the recorded function (keep it
+    alive with the system)."""
     if flank not in FLANKS:
         raise ValueError(f"mesh_force_function: flank must be one of {FLANKS}, got {flank!r}")
     c, w, b = _real(law.damping), law.contact_smoothing, law.backlash
+    k, e, e_t = variables.k, variables.e, variables.e_rate
 
     def uf(mbs, t, itemNumber, u, v, k_, d_, off_, voff_, fd, fs, ed, fv, fz):
-        x, om = mesh_phase(law, sense, spin)
-        k = mesh_stiffness_expr(law, x)
-        e, e_t = mesh_error_expr(law, x, om)
         if flank == "linear":
             return k * (u - e) + c * (v - e_t)
         if flank == "drive":

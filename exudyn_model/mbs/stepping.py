@@ -7,10 +7,6 @@
 * :class:`SpinReader` - reads the spin angle and speed of a node about the
   global z axis (coordinate of an Rxyz node, or an unwrapped angle of any
   rotation node, e.g. the Euler-parameter frame node of an FFRF body).
-* :class:`SpinVariables` - the spin angle, speed and step increment of one node as named
-  symbolic (``exudyn.symbolic``) variables, set by the StepUpdater once per step from its one
-  state read: laws written as symbolic (C++) user functions of these variables need no
-  per-step Python of their own (docs/performance.md, "rotor hot path").
 * :func:`keep_alive` - keeps user-function objects referenced for the life of a system.
 
 Conventions: SI units; shaft and gear axes are parallel to the global z axis.
@@ -56,7 +52,6 @@ class StepUpdater:
 
     def __init__(self) -> None:
         self._functions: list = []
-        self._spins: dict = {}  # node -> SpinVariables
         self.stop_requested = False
         self._in_step = False
         self._state = None
@@ -69,27 +64,16 @@ class StepUpdater:
         self._functions.append(function)
 
     def remove(self, function) -> None:
-        """Unregister `function` (e.g. a per-step update whose law moved into C++)."""
+        """Unregister `function` (e.g. to replace a per-step update by a faster one)."""
         self._functions.remove(function)
 
     def __len__(self) -> int:
-        return len(self._functions) + len(self._spins)
-
-    def spin_variables(self, mbs, node) -> "SpinVariables":
-        """The :class:`SpinVariables` of `node` (one per node, shared by every law that uses it),
-        set at the start of every step before the registered functions run."""
-        v = self._spins.get(node)
-        if v is None:
-            v = self._spins[node] = SpinVariables(mbs, node, len(self._spins))
-            keep_alive(mbs, v)
-        return v
+        return len(self._functions)
 
     def __call__(self, mbs, t) -> bool:
         h = t - mbs.systemData.GetTime(exu.ConfigurationType.StartOfStep)
         self._in_step, self._state = True, None
         try:
-            for v in self._spins.values():
-                v.update(mbs, h)
             for f in self._functions:
                 f(mbs, t, h)
         finally:
@@ -111,8 +95,6 @@ class StepUpdater:
         Initial) without prediction; needs an assembled system."""
 
         cfg = exu.ConfigurationType.Initial if configuration is None else configuration
-        for v in self._spins.values():
-            v.update(mbs, 0.0, cfg)
         for f in self._functions:
             r = getattr(f, "refresh", None)
             if r is not None:
@@ -134,40 +116,6 @@ def keep_alive(mbs, obj) -> None:
     """Keep ``obj`` (e.g. a symbolic user function and its expression tree)
     referenced for the lifetime of ``mbs`` (exudyn notes, pitfall 3)."""
     mbs.variables.setdefault(_KEEPALIVE_KEY, []).append(obj)
-
-
-class SpinVariables:
-    """Spin angle theta [rad], speed omega [rad/s] and step increment h*omega [rad] of one node
-    (global z; :class:`SpinReader`) as named symbolic variables ``theta``, ``omega``,
-    ``increment`` (``exudyn.symbolic.Real``). The StepUpdater sets them at the start of every
-    step from the start-of-step state (its one read of all coordinates); a refresh sets them for
-    a configuration with increment 0. A symbolic user function that uses them evaluates its law
-    at ``theta + increment`` (the predicted end-of-step angle) entirely in C++."""
-
-    def __init__(self, mbs, node, serial: int = 0) -> None:
-        esym = exu.symbolic
-        self.reader = SpinReader(mbs, node)
-        tag = f"spin{serial}_n{int(node)}"
-        if self.reader.is_rxyz:
-            d = mbs.GetNode(node)
-            th0 = float(d["referenceCoordinates"][5] + d["initialCoordinates"][5])
-            w0 = float(d["initialVelocities"][5])
-        else:
-            th0, w0 = self.reader.initial_angle(), 0.0
-        self.theta = esym.Real(f"{tag}_theta", th0)
-        self.omega = esym.Real(f"{tag}_omega", w0)
-        self.increment = esym.Real(f"{tag}_increment", 0.0)
-
-    def update(self, mbs, h: float, configuration=None) -> None:
-        """Set the variables from the start of the step (configuration None) or `configuration`."""
-        th, w = self.reader.angle_rate(mbs, configuration)
-        self.theta.SetValue(th)
-        self.omega.SetValue(w)
-        self.increment.SetValue(h * w)
-
-    def values(self) -> tuple[float, float, float]:
-        """(theta, omega, increment) as set now."""
-        return self.theta.Evaluate(), self.omega.Evaluate(), self.increment.Evaluate()
 
 
 class SpinReader:

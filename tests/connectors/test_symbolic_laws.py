@@ -1,52 +1,50 @@
-"""The laws in C++ (symbolic user functions of per-step SpinVariables) against the Python laws.
+"""The flank and ripple laws in C++ (symbolic user functions of per-step symbolic variables)
+against the per-step parameter path and the Python laws.
 
 Model: the rigid gear pair of tests/connectors/test_connectors.py (paper pair 1 on two rigid
 shafts, two bearings each). Reference: the same system with the per-step parameter path
 (method "step": k, e, de/dt evaluated in Python at the same predicted end-of-step angle and
-written into the spring), whose laws are exudyn_model.gears.law; the two must give the same
-forces to the Newton tolerance (relTol 1e-7 here: the only difference is the order of the
-floating-point operations of k(theta), so any difference beyond the solver's tolerance is a
+written into the springs' parameters; the flank law of exudyn_model.gears.law); the two must
+give the same forces to the Newton tolerance (relTol 1e-7 here: the per-step values are the
+same numbers, only where they enter differs, so a difference beyond the solver's tolerance is a
 wrong C++ law). And against the per-Newton-iteration Python law (method "python") within the
 bound the step path has against it (test_step_update_matches_per_iteration_python).
 """
 import dataclasses
-import math
 
 import numpy as np
 import pytest
 
 exu = pytest.importorskip("exudyn")
 
-from exudyn_model.gears.law import MeshLaw, mesh_error, mesh_error_rate, mesh_stiffness  # noqa: E402
-from exudyn_model.gears.symbolic_law import mesh_error_expr, mesh_phase, mesh_stiffness_expr  # noqa: E402
-from exudyn_model.mbs.stepping import step_updater  # noqa: E402
-from tests.connectors.test_connectors import C_MESH, RB1, W_2000, Z1, build_pair, run, start_from_static  # noqa: E402
+from exudyn_model.gears.law import MeshLaw, flank_force  # noqa: E402
+from tests.connectors.test_connectors import C_MESH, RB1, W_2000, Z1, build_pair, run, start_from_static  # noqa: E402,F401
 
 T = 1500.0
 LAW = MeshLaw(k0=9.3e8, z_pinion=Z1, cos_coeffs=(1.5e8, -4e7, 1e7), sin_coeffs=(0.0, 3e7), error_amplitude=5e-6,
               error_phase=0.4, damping=C_MESH)
 
 
-def test_symbolic_expressions_equal_python_law():
-    """k, e and de/dt as expressions of the SpinVariables equal law.mesh_stiffness / mesh_error /
-    mesh_error_rate at the predicted angle theta + h w (round-off), for both drive senses, and the
-    prediction is dropped for a 'step' beyond a quarter mesh cycle (law._prediction)."""
-    m = build_pair(LAW, method="symbolic", torque=T, lock_gear=True)
-    mbs = m["mbs"]
-    spin = step_updater(mbs).spin_variables(mbs, m["node0"])
-    for sense in (1, -1):
-        x, w = mesh_phase(LAW, sense, spin)
-        k = mesh_stiffness_expr(LAW, x)
-        e, ed = mesh_error_expr(LAW, x, w)
-        for th, om, h in ((0.3, 209.0, 1e-5), (123.4567, -180.0, 1e-5), (2.0, 209.0, 1e-2)):
-            spin.theta.SetValue(th)
-            spin.omega.SetValue(om)
-            spin.increment.SetValue(h * om)
-            d = sense * h * om
-            th1 = sense * th + (d if abs(Z1 * d) <= 0.5 * math.pi else 0.0)
-            assert k.Evaluate() == pytest.approx(float(mesh_stiffness(LAW, th1)), rel=1e-13)
-            assert e.Evaluate() == pytest.approx(float(mesh_error(LAW, th1)), rel=1e-11, abs=1e-19)
-            assert ed.Evaluate() == pytest.approx(float(mesh_error_rate(LAW, th1, sense * om)), rel=1e-11, abs=1e-16)
+def test_flank_expressions_equal_python_law():
+    """The symbolic flank functions (drive, coast, linear) evaluated by Exudyn equal
+    law.flank_force / the Eq. 9 formula for the same k, e, de/dt (round-off), over the rounded
+    ramp, full contact, separation and the coast side."""
+    law = dataclasses.replace(LAW, contact_loss=True, backlash=2e-4)
+    m = build_pair(law, method="symbolic", torque=T, lock_gear=True)
+    mbs, mesh = m["mbs"], m["mesh"]
+    var = mesh.variables
+    w, c, b = law.contact_smoothing, law.damping, law.backlash
+    for k, e, ed in ((9e8, 3e-6, 0.01), (1.1e9, -2e-6, -0.02)):
+        var.set(k, e, ed)
+        for u in (-3e-4, -2.0e-4, -1.5e-6, -0.5e-6, 0.0, 0.7e-6, 2e-6, 4e-5):
+            for v in (-0.03, 0.0, 0.05):
+                args = (mbs, 0.0, 0, u, v, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+                drive = float(flank_force(k, c, w, u - e, v - ed))
+                coast = float(flank_force(k, c, w, u - (b - e), v + ed))
+                assert mesh.user_function.Evaluate(*args) == pytest.approx(drive, rel=1e-12, abs=1e-9)
+                assert mesh.coast_user_function.Evaluate(*args) == pytest.approx(coast, rel=1e-12, abs=1e-9)
+                lin = k * (u - e) + c * (v - ed)
+                assert mesh.static_function.Evaluate(*args) == pytest.approx(lin, rel=1e-12, abs=1e-9)
 
 
 @pytest.mark.parametrize("contact", [False, True])
@@ -68,16 +66,6 @@ def test_symbolic_mesh_matches_step_path(contact):
         assert np.mean(F["symbolic"] == 0.0) > 0.01  # the flanks really separate
     assert np.max(np.abs(F["symbolic"] - F["step"])) < 1e-5 * rms
     assert np.max(np.abs(F["symbolic"] - F["python"])) < 0.01 * np.std(F["python"])
-
-
-def test_symbolic_mesh_has_no_per_step_function():
-    """The C++ path registers no per-step Python function for the mesh, only the pinion's spin
-    variables (one set per node, shared)."""
-    m = build_pair(LAW, method="symbolic", torque=T, lock_gear=True)
-    upd = step_updater(m["mbs"])
-    assert len(upd._functions) == 0 and len(upd) == 1
-    v = upd.spin_variables(m["mbs"], m["node0"])
-    assert v.values()[1] == pytest.approx(W_2000)
 
 
 @pytest.mark.parametrize("angle_based", [False, True])
@@ -118,8 +106,6 @@ def test_symbolic_ripple_matches_step_path(angle_based):
         mbs.Assemble()
         mbs.SolveDynamic(settings(0.01), autoAssemble=False)
         out[method] = np.hstack([support_force(mbs, b)[:, 1:] for b in brs])
-        if method == "symbolic":
-            assert len(step_updater(mbs)._functions) == 0
     peak = np.max(np.abs(out["step"]))
     assert np.max(np.abs(out["step"] - out["none"])) > 0.01 * peak
     assert np.max(np.abs(out["symbolic"] - out["step"])) < 1e-6 * peak
