@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 from typing import Protocol
 
 import exudyn as exu
-from exudyn.itemInterface import LoadTorqueVector, SensorBody, SensorObject
+from exudyn.itemInterface import LoadTorqueVector, SensorNode, SensorObject
 import numpy as np
 
 from exudyn_model.config import parts as tp
@@ -139,9 +139,8 @@ class SensorLogGovernor(EngineAndGovernor):
         self._mbs = mbs
         self.sensors = [mbs.AddSensor(SensorObject(objectNumber=self.coupling, outputVariableType=ov,
                                                    storeInternal=True)) for ov in (OV.TorqueLocal, OV.ForceLocal)]
-        body = mbs.GetMarker(self.engine_marker)["bodyNumber"]
-        self.sensors.append(mbs.AddSensor(SensorBody(bodyNumber=body, outputVariableType=OV.RotationMatrix,
-                                                     storeInternal=True)))
+        self.sensors.append(mbs.AddSensor(SensorNode(nodeNumber=self.reader.node,  # the engine marker's frame
+                                                     outputVariableType=OV.RotationMatrix, storeInternal=True)))
 
     def log(self, mbs, t):
         pass
@@ -197,8 +196,10 @@ class AnalyticDrive:
         series = self.series(model, precomputed)
         o, train = model.options, model.train
         shaft_in = train.shafts[0]
+        # with rotor shafts (gears folded in) every body then has a constant mass matrix
         body = add_engine_body(mbs, shaft_in.seat_position(seat), model.op.shaft_speeds[shaft_in.name],
-                               engine_inertia(train), seat_marker, train.coupling)
+                               engine_inertia(train), seat_marker, train.coupling,
+                               constant_mass=o.shafts == "rotor")
         load = mbs.AddLoad(LoadTorqueVector(markerNumber=body.marker, loadVector=[0.0, 0.0, sense * series[0]]))
         ctrl = SensorLogGovernor(mbs, load, SpinReader(mbs, body.node), series, sense, J_train + body.inertia.total,
                                  model.op.engine_speed, o.governor_time, o.governor_integral_time,

@@ -32,7 +32,9 @@ from dataclasses import asdict, dataclass
 import math
 
 import exudyn as exu
-from exudyn.itemInterface import MarkerBodyRigid, MarkerNodeCoordinate, NodePointGround, ObjectConnectorCoordinate
+from exudyn.itemInterface import (MarkerBodyRigid, MarkerNodeCoordinate, MarkerNodeRigid, NodePointGround,
+                                  NodeRigidBodyRxyz, ObjectConnectorCoordinate, ObjectGenericODE2, VNodeRigidBodyRxyz,
+                                  VObjectGenericODE2)
 from exudyn.utilities import RigidBodyInertia
 import numpy as np
 
@@ -103,22 +105,38 @@ class EngineBody:
         return {"engine_inertia_kgm2": self.inertia.as_dict()}
 
 
-def add_engine_body(mbs, position, omega: float, inertia: EngineInertia, seat_marker: int, coupling) -> EngineBody:
+def add_engine_body(mbs, position, omega: float, inertia: EngineInertia, seat_marker: int, coupling,
+                    constant_mass: bool = False) -> EngineBody:
     """The engine as one rigid body on the crank axis through `position` (the centre
     of the input shaft's coupling seat) [m], spinning at `omega` [rad/s] about global
     z, polar inertia inertia.total; translations and tilts held (the crank's main
     bearings and thrust support, ``ObjectConnectorCoordinate`` to ground), joined to
     `seat_marker` by the flexible coupling `coupling` (params.CouplingParams,
-    engine.flexible_coupling.add_coupling: zero-length, engine marker first)."""
+    engine.flexible_coupling.add_coupling: zero-length, engine marker first).
+    constant_mass: the body as an ObjectGenericODE2 with the constant mass matrix
+    diag(m, m, m, J/2, J/2, J) on its Rxyz node: with the tilts held at zero the rigid
+    body's equations are exactly these (no velocity terms for a spin about z), and a
+    system whose bodies all have constant mass matrices lets Exudyn reuse M
+    (docs/performance.md)."""
     J = inertia.total
     if not J > 0:
         raise ValueError(f"engine inertia must be > 0 kg m^2, got {J!r}")
     mass = max(inertia.flywheel_mass, 1.0)  # held in translation: the mass does not enter the dynamics
-    r = mbs.CreateRigidBody(inertia=RigidBodyInertia(mass=mass, inertiaTensor=np.diag([0.5 * J, 0.5 * J, J])),
-                            referencePosition=[float(v) for v in position], initialAngularVelocity=[0.0, 0.0, omega],
-                            nodeType=exu.NodeType.RotationRxyz, returnDict=True)
-    node, body = r["nodeNumber"], r["bodyNumber"]
-    marker = mbs.AddMarker(MarkerBodyRigid(bodyNumber=body, localPosition=[0.0, 0.0, 0.0]))
+    if constant_mass:
+        node = mbs.AddNode(NodeRigidBodyRxyz(referenceCoordinates=[*(float(v) for v in position), 0.0, 0.0, 0.0],
+                                             initialVelocities=[0.0, 0.0, 0.0, 0.0, 0.0, float(omega)],
+                                             visualization=VNodeRigidBodyRxyz(show=False)))
+        M = np.diag([mass] * 3 + [0.5 * J, 0.5 * J, J])
+        body = mbs.AddObject(ObjectGenericODE2(nodeNumbers=[node], massMatrix=M,
+                                               visualization=VObjectGenericODE2(show=False)))
+        marker = mbs.AddMarker(MarkerNodeRigid(nodeNumber=node))
+    else:
+        r = mbs.CreateRigidBody(inertia=RigidBodyInertia(mass=mass, inertiaTensor=np.diag([0.5 * J, 0.5 * J, J])),
+                                referencePosition=[float(v) for v in position],
+                                initialAngularVelocity=[0.0, 0.0, omega], nodeType=exu.NodeType.RotationRxyz,
+                                returnDict=True)
+        node, body = r["nodeNumber"], r["bodyNumber"]
+        marker = mbs.AddMarker(MarkerBodyRigid(bodyNumber=body, localPosition=[0.0, 0.0, 0.0]))
     ng = mbs.AddNode(NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
     mg = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=ng, coordinate=0))
     for c in range(5):

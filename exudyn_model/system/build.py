@@ -25,8 +25,7 @@ from dataclasses import dataclass, field
 from typing import Mapping
 
 import exudyn as exu
-from exudyn.itemInterface import (MarkerNodeCoordinate, NodePointGround, ObjectConnectorCoordinate, SensorBody,
-                                  SensorNode)
+from exudyn.itemInterface import MarkerNodeCoordinate, NodePointGround, ObjectConnectorCoordinate, SensorNode
 import numpy as np
 
 from exudyn_model.bearings.base import add_bearing_sensor, symbolic_ripple
@@ -125,8 +124,8 @@ def build_train(train: TrainParams, options: ModelOptions = ModelOptions(), prog
         gb = add_gear(mbs, model.shafts[g.shaft], g.seat, tp.gear_params(train, g.name), op.shaft_speeds[g.shaft],
                       gravity)
         model.gears[g.name] = gb
-        model.sensors[f"gear:{g.name}:position"] = mbs.AddSensor(SensorBody(
-            bodyNumber=gb.body, outputVariableType=OV.Displacement, storeInternal=True))
+        model.sensors[f"gear:{g.name}:position"] = mbs.AddSensor(SensorNode(  # the gear centre is its node
+            nodeNumber=gb.node, outputVariableType=OV.Displacement, storeInternal=True))
         model.sensors[f"gear:{g.name}:omega"] = mbs.AddSensor(SensorNode(
             nodeNumber=gb.node, outputVariableType=OV.Coordinates_t, storeInternal=True))
     # gear meshes
