@@ -34,6 +34,11 @@ from exudyn_model.physics.engine_orders import torque_fourier
 from exudyn_model.physics.indicator import default_indicator
 
 
+# the analytic drives' engine body as a constant-mass ObjectGenericODE2 with rotor shafts
+# (engine.inertia.add_engine_body); False: a rigid body, as before
+CONSTANT_MASS_ENGINE = True
+
+
 @dataclass
 class EngineHandle:
     """What a drive put into the system. drive: its name; governor: the per-step object
@@ -199,7 +204,7 @@ class AnalyticDrive:
         # with rotor shafts (gears folded in) every body then has a constant mass matrix
         body = add_engine_body(mbs, shaft_in.seat_position(seat), model.op.shaft_speeds[shaft_in.name],
                                engine_inertia(train), seat_marker, train.coupling,
-                               constant_mass=o.shafts == "rotor")
+                               constant_mass=CONSTANT_MASS_ENGINE and o.shafts == "rotor")
         load = mbs.AddLoad(LoadTorqueVector(markerNumber=body.marker, loadVector=[0.0, 0.0, sense * series[0]]))
         ctrl = SensorLogGovernor(mbs, load, SpinReader(mbs, body.node), series, sense, J_train + body.inertia.total,
                                  model.op.engine_speed, o.governor_time, o.governor_integral_time,

@@ -83,6 +83,8 @@ MESH_ERROR_TOLERANCE = {"tolerance": "f_i'", "edition": "1995", "combination": "
 # bearings.base.SymbolicRipple; no per-step Python), "step" = per-step Python parameter writes,
 # "python" (meshes only) = the per-Newton-iteration Python reference (docs/performance.md)
 LAW_METHOD = "symbolic"
+# rotor shafts: fold the gears into the shafts' constant matrices (gears.hub.fold_gear_into_rotor)
+FOLD_GEARS = True
 
 
 def build_train(train: TrainParams, options: ModelOptions = ModelOptions(), progress=None,
@@ -122,7 +124,7 @@ def build_train(train: TrainParams, options: ModelOptions = ModelOptions(), prog
     # gears
     for g in train.gears:
         gb = add_gear(mbs, model.shafts[g.shaft], g.seat, tp.gear_params(train, g.name), op.shaft_speeds[g.shaft],
-                      gravity)
+                      gravity, fold=FOLD_GEARS)
         model.gears[g.name] = gb
         model.sensors[f"gear:{g.name}:position"] = mbs.AddSensor(SensorNode(  # the gear centre is its node
             nodeNumber=gb.node, outputVariableType=OV.Displacement, storeInternal=True))

@@ -1,0 +1,150 @@
+"""The rotor train's fast path (issue 13 items 1-2) against the path before it.
+
+Fast path: mesh k, e, de/dt and the bearing ripple factor handed to symbolic (C++) laws as
+symbolic variables (gears.symbolic_law, bearings.base.SymbolicRipple), the engine's coupling
+log from sensors, the gears folded into the rotor shafts' constant matrices
+(gears.hub.fold_gear_into_rotor) and the engine body with a constant mass matrix. Reference:
+the same build with the per-step parameter writes, gears as ObjectRigidBody on the seat nodes
+and the engine as a rigid body (system.build.LAW_METHOD = "step", FOLD_GEARS = False,
+engine.drive.CONSTANT_MASS_ENGINE = False), i.e. the train as it was. And for the folding
+alone: Exudyn's own linearization of the rigid gear body on the spinning seat node.
+"""
+import numpy as np
+import pytest
+
+exu = pytest.importorskip("exudyn")
+
+import exudyn_model.engine.drive as drive  # noqa: E402
+from exudyn_model.config import parts as tp  # noqa: E402
+from exudyn_model.config.params import load_train  # noqa: E402
+from exudyn_model.gears.hub import add_gear  # noqa: E402
+from exudyn_model.mbs.solve import SolverSettings  # noqa: E402
+from exudyn_model.shafts.reduce import reduce_train_shaft  # noqa: E402
+from exudyn_model.shafts.rotor import add_rotor_shaft  # noqa: E402
+import exudyn_model.system.build as build  # noqa: E402
+from exudyn_model.system.options import ModelOptions  # noqa: E402
+from exudyn_model.system.simulate import run  # noqa: E402
+
+T_END = 0.01
+
+
+def _run(fast: bool):
+    saved = build.LAW_METHOD, build.FOLD_GEARS, drive.CONSTANT_MASS_ENGINE
+    if not fast:
+        build.LAW_METHOD, build.FOLD_GEARS, drive.CONSTANT_MASS_ENGINE = "step", False, False
+    try:
+        model = build.build_train(load_train(), ModelOptions(shafts="rotor"))
+        return model, run(model, SolverSettings(t_end=T_END), progress=False)
+    finally:
+        build.LAW_METHOD, build.FOLD_GEARS, drive.CONSTANT_MASS_ENGINE = saved
+
+
+@pytest.fixture(scope="module")
+def runs():
+    return {fast: _run(fast) for fast in (True, False)}
+
+
+def _rel(a, b):
+    """RMS of the difference over the fluctuation (std) of the reference a."""
+    return float(np.sqrt(np.mean((a - b) ** 2)) / np.std(a))
+
+
+def test_fast_path_mesh_and_bearing_forces_equal_the_old_path(runs):
+    """Default train, 10 ms from the static preload: the mesh forces of both pairs within 0.1 %
+    RMS of their fluctuation (the issue's bound), the coast flanks and every bearing force
+    within 1 % (their fluctuation is 10-100x smaller than the mesh forces'), the engine torque
+    and coupling loads within 0.1 %."""
+    (_, new), (_, old) = runs[True], runs[False]
+    assert new.completed and old.completed
+    assert np.array_equal(new.t, old.t)
+    rel = {}
+    for pair in ("pair1", "pair2"):
+        assert np.std(old[f"mesh:{pair}:force"]) > 1e3  # a real dynamic signal
+        rel[pair] = _rel(old[f"mesh:{pair}:force"], new[f"mesh:{pair}:force"])
+    assert max(rel.values()) < 1e-3, rel
+    for name in old.meta["bearings"]:
+        for c in "xyz":
+            a, b = old[f"bearing:{name}:F{c}"], new[f"bearing:{name}:F{c}"]
+            if np.std(a) > 1.0:
+                rel[f"{name}{c}"] = _rel(a, b)
+    for key in ("engine:torque", "coupling:Fx", "coupling:Fy"):
+        rel[key] = _rel(old[key][:-1], new[key][:-1])  # the old log had no sample for the final state
+    assert max(v for k, v in rel.items() if k.startswith("B")) < 1e-2, rel
+    assert max(rel[k] for k in ("engine:torque", "coupling:Fx", "coupling:Fy")) < 1e-3, rel
+
+
+def test_fast_path_has_constant_mass_and_no_parameter_writes(runs, monkeypatch):
+    """Every ODE2 object of the fast rotor train is an ObjectGenericODE2 with constant matrices
+    (no ObjectRigidBody: gears folded, engine constant-mass; the old path has five), so Exudyn
+    reuses the mass matrix (docs/performance.md: its massMatrix timer drops from 13-16 % of the
+    step to 0), and a time step writes no object parameter and one load parameter (the engine
+    torque); the old path writes 36 object parameters per step."""
+    def rigid_bodies(model):
+        mbs = model.mbs
+        return sum(mbs.GetObject(i)["objectType"] == "RigidBody" for i in range(mbs.systemData.NumberOfObjects()))
+
+    assert rigid_bodies(runs[True][0]) == 0
+    assert rigid_bodies(runs[False][0]) == 5  # four gears and the engine
+    writes = {}
+    for fast in (True, False):
+        saved = build.LAW_METHOD, build.FOLD_GEARS, drive.CONSTANT_MASS_ENGINE
+        if not fast:
+            build.LAW_METHOD, build.FOLD_GEARS, drive.CONSTANT_MASS_ENGINE = "step", False, False
+        try:
+            model = build.build_train(load_train(), ModelOptions(shafts="rotor"))
+        finally:
+            build.LAW_METHOD, build.FOLD_GEARS, drive.CONSTANT_MASS_ENGINE = saved
+        count = {"object": 0, "load": 0}
+        obj, load = exu.MainSystem.SetObjectParameter, exu.MainSystem.SetLoadParameter
+
+        def count_object(self, *a, **k):
+            count["object"] += 1
+            return obj(self, *a, **k)
+
+        def count_load(self, *a, **k):
+            count["load"] += 1
+            return load(self, *a, **k)
+
+        st = SolverSettings(t_end=2e-4)
+        model.mbs.Assemble()
+        from exudyn_model.system.simulate import static_preload
+        static_preload(model, st)
+        monkeypatch.setattr(exu.MainSystem, "SetObjectParameter", count_object)
+        monkeypatch.setattr(exu.MainSystem, "SetLoadParameter", count_load)
+        from exudyn_model.mbs.solve import exudyn_settings
+        model.mbs.SolveDynamic(exudyn_settings(st), autoAssemble=False)
+        monkeypatch.undo()
+        writes[fast] = {k: v / st.n_steps for k, v in count.items()}
+    assert writes[True] == {"object": 0.0, "load": 1.0}, writes
+    assert writes[False]["object"] >= 30, writes
+
+
+@pytest.mark.parametrize("omega", [0.0, 300.0])
+def test_folded_gear_equals_the_linearized_rigid_body(omega):
+    """A gear folded into a rotor shaft (hub.fold_gear_into_rotor) and the same gear as an
+    ObjectRigidBody on the seat's Rxyz node: Exudyn's linearized M, K and D of the two systems
+    agree (the folding is the rigid body linearized at the steady spin, gyroscopic term and its
+    sign included), for a still and a spinning shaft; the gear adds Omega J_p to the seat's
+    tilt damping entries (so the comparison sees the gyroscopic term)."""
+    from exudyn_model.gears.hub import gear_inertia
+
+    train = load_train()
+    red = reduce_train_shaft(train, "output", with_ffrf=True, with_rotor=True, boundary="full")
+    gear = tp.gear_params(train, "G21")
+    out = {}
+    for fold in (True, False, None):
+        SC = exu.SystemContainer()
+        mbs = SC.AddSystem()
+        body = add_rotor_shaft(mbs, red, (0.0, 0.0, 0.0), omega=omega, stiffness_damping=0.0)
+        if fold is not None:
+            add_gear(mbs, body, "G21", gear, omega, (0.0, 0.0, 0.0), fold=fold)
+        mbs.Assemble()
+        out[fold] = [np.asarray(x, float) for x in mbs.ComputeLinearizedSystem()[:3]]
+        i = mbs.GetNodeODE2Index(body.seat_nodes["G21"])
+    (M1, K1, D1), (M0, K0, D0), (_, _, Dn) = out[True], out[False], out[None]
+    np.testing.assert_allclose(M1, M0, rtol=0, atol=1e-9 * np.abs(M0).max())
+    np.testing.assert_allclose(K1, K0, rtol=0, atol=1e-9 * np.abs(K0).max())
+    np.testing.assert_allclose(D1, D0, rtol=0, atol=1e-9 * max(np.abs(D0).max(), 1.0))
+    Jz = gear_inertia(gear)[1]
+    assert (D1 - Dn)[i + 3, i + 4] == pytest.approx(omega * Jz, rel=1e-9, abs=1e-12)
+    assert (D1 - Dn)[i + 4, i + 3] == pytest.approx(-omega * Jz, rel=1e-9, abs=1e-12)
