@@ -153,6 +153,57 @@ class SymbolicRipple(RippleUpdate):
         self.r.SetValue(self.factor(phase))
 
 
+_GROUP_KEY = "_bearingsRippleGroup"
+
+
+class RippleGroup:
+    """The per-step update of every angle-based SymbolicRipple on an Rxyz spin node of a system
+    in one call, vectorized over the bearings: from the StepUpdater's one state read,
+    phi = order (theta + h w) (the increment dropped beyond a quarter ripple cycle) and
+    r = 1 + sum_n a_n cos(n phi + psi_n), then one variable write per bearing. Same numbers as
+    the bearings' own RippleUpdate.__call__ (numpy's cos instead of math.cos: round-off)."""
+
+    def __init__(self) -> None:
+        self.items: list = []
+        self._arrays = None
+
+    def add(self, ripple: "SymbolicRipple") -> None:
+        self.items.append(ripple)
+        self._arrays = None
+
+    def _build(self, mbs):
+        n_h = max(len(r.harm) for r in self.items)
+        A, P = np.zeros((len(self.items), n_h)), np.zeros((len(self.items), n_h))
+        for i, r in enumerate(self.items):
+            for n, (a, p) in r.harm:
+                A[i, n - 1], P[i, n - 1] = a, p
+        idx = np.array([mbs.GetNodeODE2Index(r.reader.node) + 5 for r in self.items])
+        ref = np.array([float(mbs.GetNode(r.reader.node)["referenceCoordinates"][5]) for r in self.items])
+        order = np.array([r.order for r in self.items])
+        self._arrays = idx, ref, order, A, P, np.arange(1, n_h + 1, dtype=float)
+
+    def __call__(self, mbs, t, h):
+        state = step_updater(mbs).start_of_step_state(mbs)
+        if state is None:
+            for r in self.items:
+                r(mbs, t, h)
+            return
+        if self._arrays is None:
+            self._build(mbs)
+        idx, ref, order, A, P, n = self._arrays
+        q, q_t = state
+        dth = h * q_t[idx]
+        dth = np.where(np.abs(order * dth) > 0.5 * math.pi, 0.0, dth)
+        phase = order * (ref + q[idx] + dth)
+        r = 1.0 + np.sum(A * np.cos(phase[:, None] * n + P), axis=1)
+        for item, value in zip(self.items, r.tolist()):
+            item.r.SetValue(value)
+
+    def refresh(self, mbs, configuration):
+        for r in self.items:
+            r.refresh(mbs, configuration)
+
+
 def symbolic_ripple(mbs, bearing: Bearing) -> bool:
     """Replace the bearing's per-step ripple update (a :class:`RippleUpdate` on Cartesian
     spring-dampers) by a :class:`SymbolicRipple`; returns False (and changes nothing) for
@@ -164,7 +215,14 @@ def symbolic_ripple(mbs, bearing: Bearing) -> bool:
     updater = step_updater(mbs)
     updater.remove(upd)
     bearing.ripple = SymbolicRipple(mbs, bearing, upd)
-    updater.add(bearing.ripple)
+    if upd.reader is not None and upd.reader.is_rxyz:  # one vectorized update for all of these
+        group = mbs.variables.get(_GROUP_KEY)
+        if group is None:
+            group = mbs.variables[_GROUP_KEY] = RippleGroup()
+            updater.add(group)
+        group.add(bearing.ripple)
+    else:
+        updater.add(bearing.ripple)
     return True
 
 

@@ -68,13 +68,14 @@ def test_symbolic_mesh_matches_step_path(contact):
     assert np.max(np.abs(F["symbolic"] - F["python"])) < 0.01 * np.std(F["python"])
 
 
-@pytest.mark.parametrize("angle_based", [False, True])
-def test_symbolic_ripple_matches_step_path(angle_based):
-    """Ball-pass ripple in C++ (bearings.base.SymbolicRipple) against the per-step Python update
-    (RippleUpdate: r(phi) written into stiffness and damping): a spinning rigid shaft (Euler
-    parameters, unwrapped angle) on a locating and a free bearing under a lateral and an axial
-    load; the support forces agree to the Newton tolerance (1e-6 of their peak), while the
-    ripple moves them by > 1 % (so the comparison can fail)."""
+@pytest.mark.parametrize("angle_based, node_type", [(False, "EP"), (True, "EP"), (True, "Rxyz")])
+def test_symbolic_ripple_matches_step_path(angle_based, node_type):
+    """Ball-pass ripple as one symbolic variable per bearing (bearings.base.SymbolicRipple; on
+    Rxyz spin nodes all bearings in one vectorized RippleGroup) against the per-step Python
+    update (RippleUpdate: r(phi) written into stiffness and damping): a spinning rigid shaft
+    (Euler parameters: unwrapped angle; Rxyz: the spin coordinate) on a locating and a free
+    bearing under a lateral and an axial load; the support forces agree to the Newton tolerance
+    (1e-6 of their peak), while the ripple moves them by > 1 % (so the comparison can fail)."""
     from exudyn.itemInterface import LoadForceVector, MarkerBodyPosition
     from exudyn.utilities import InertiaCylinder
 
@@ -88,7 +89,8 @@ def test_symbolic_ripple_matches_step_path(angle_based):
         SC = exu.SystemContainer()
         mbs = SC.AddSystem()
         rb = mbs.CreateRigidBody(inertia=InertiaCylinder(RHO, 0.3, 0.05, axis=2), initialAngularVelocity=[0, 0, W_2000],
-                                 returnDict=True, nodeType=exu.NodeType.RotationEulerParameters)
+                                 returnDict=True, nodeType=exu.NodeType.RotationEulerParameters if node_type == "EP"
+                                 else exu.NodeType.RotationRxyz)
         kw = dict(ball_pass_order=6.4) if angle_based else dict(ball_pass_frequency=213.0)
         amps = (0.05, 0.01) if method != "none" else (0.0, 0.0)
         brs = []
