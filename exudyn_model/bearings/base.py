@@ -125,11 +125,17 @@ class SymbolicRipple(RippleUpdate):
         F_i = r (k_i (d_i - offset_i) + c_i v_i)
 
     (k, c nominal, kept in the spring's parameters), and the per step update writes r once
-    (same phase as RippleUpdate) instead of stiffness and damping of every spring."""
+    (same phase as RippleUpdate) instead of stiffness and damping of every spring. In a
+    :class:`RippleGroup` r is an entry of one of the group's symbolic vectors (`group`)."""
 
-    def __init__(self, mbs, bearing: Bearing, update: RippleUpdate):
+    def __init__(self, mbs, bearing: Bearing, update: RippleUpdate, group: "RippleGroup | None" = None):
         self.__dict__.update(update.__dict__)
-        self.r = exu.symbolic.Real(f"ripple{int(bearing.obj)}_r", 1.0)
+        self.group = group
+        if group is None:
+            self.r = exu.symbolic.Real(f"ripple{int(bearing.obj)}_r", 1.0)
+        else:
+            self.slot = group.slot()
+            self.r = group.entry(self.slot)
         self.functions = []
         for o, k, c in self.items:
             mbs.SetObjectParameter(o, "stiffness", list(k))
@@ -150,7 +156,10 @@ class SymbolicRipple(RippleUpdate):
         return uf
 
     def apply(self, mbs, phase):
-        self.r.SetValue(self.factor(phase))
+        if self.group is None:
+            self.r.SetValue(self.factor(phase))
+        else:
+            self.group.write(self.slot, self.factor(phase))
 
 
 _GROUP_KEY = "_bearingsRippleGroup"
@@ -160,12 +169,36 @@ class RippleGroup:
     """The per-step update of every angle-based SymbolicRipple on an Rxyz spin node of a system
     in one call, vectorized over the bearings: from the StepUpdater's one state read,
     phi = order (theta + h w) (the increment dropped beyond a quarter ripple cycle) and
-    r = 1 + sum_n a_n cos(n phi + psi_n), then one variable write per bearing. Same numbers as
-    the bearings' own RippleUpdate.__call__ (numpy's cos instead of math.cos: round-off)."""
+    r = 1 + sum_n a_n cos(n phi + psi_n), then one write per symbolic vector of ``CHUNK`` bearings
+    (Exudyn 1.13's symbolic vectors crash from 8 entries on, shared/design/exudyn-notes.md). Same
+    numbers as the bearings' own RippleUpdate.__call__ (numpy's cos instead of math.cos:
+    round-off)."""
+
+    CHUNK = 6
 
     def __init__(self) -> None:
         self.items: list = []
         self._arrays = None
+        self.vectors: list = []  # symbolic vectors of CHUNK entries
+        self.values: list = []  # their current values (Python lists)
+        self._used = 0
+
+    def slot(self) -> tuple[int, int]:
+        """A new (vector, entry) for one bearing's r."""
+        c, i = divmod(self._used, self.CHUNK)
+        if i == 0:
+            self.values.append([1.0] * self.CHUNK)
+            self.vectors.append(exu.symbolic.Vector(f"rippleGroup{id(self)}_{c}", self.values[-1]))
+        self._used += 1
+        return c, i
+
+    def entry(self, slot):
+        return self.vectors[slot[0]][slot[1]]
+
+    def write(self, slot, value: float) -> None:
+        c, i = slot
+        self.values[c][i] = value
+        self.vectors[c].SetVector(self.values[c])
 
     def add(self, ripple: "SymbolicRipple") -> None:
         self.items.append(ripple)
@@ -197,7 +230,9 @@ class RippleGroup:
         phase = order * (ref + q[idx] + dth)
         r = 1.0 + np.sum(A * np.cos(phase[:, None] * n + P), axis=1)
         for item, value in zip(self.items, r.tolist()):
-            item.r.SetValue(value)
+            self.values[item.slot[0]][item.slot[1]] = value
+        for vector, values in zip(self.vectors, self.values):
+            vector.SetVector(values)
 
     def refresh(self, mbs, configuration):
         for r in self.items:
@@ -214,15 +249,17 @@ def symbolic_ripple(mbs, bearing: Bearing) -> bool:
         return False
     updater = step_updater(mbs)
     updater.remove(upd)
-    bearing.ripple = SymbolicRipple(mbs, bearing, upd)
     if upd.reader is not None and upd.reader.is_rxyz:  # one vectorized update for all of these
         group = mbs.variables.get(_GROUP_KEY)
         if group is None:
             group = mbs.variables[_GROUP_KEY] = RippleGroup()
             updater.add(group)
+        bearing.ripple = SymbolicRipple(mbs, bearing, upd, group)
         group.add(bearing.ripple)
     else:
+        bearing.ripple = SymbolicRipple(mbs, bearing, upd)
         updater.add(bearing.ripple)
+    keep_alive(mbs, bearing.ripple)
     return True
 
 

@@ -33,7 +33,6 @@ from exudyn_model.mbs.stepping import SpinReader, step_updater
 from exudyn_model.physics.engine_orders import torque_fourier
 from exudyn_model.physics.indicator import default_indicator
 
-
 # the analytic drives' engine body as a constant-mass ObjectGenericODE2 with rotor shafts
 # (engine.inertia.add_engine_body); False: a rigid body, as before
 CONSTANT_MASS_ENGINE = True

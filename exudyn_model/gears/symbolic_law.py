@@ -8,9 +8,8 @@ the flank approach is evaluated by Exudyn in C++ in every Newton iteration::
     coast flank:  the same with p = delta_c - (b - e),  p' = delta_c' + de/dt
     linear law (Eq. 9, and the static preload): F = k (delta - e) + c (delta' - de/dt)
 
-k, e and de/dt enter as the named symbolic variables of :class:`MeshVariables` (one write each
-per step, shared by both flanks), not as spring parameters (one write per parameter and
-flank). Why not the whole law, Fourier sums included, in C++: Exudyn evaluates a symbolic
+k, e and de/dt enter as the named symbolic vector of :class:`MeshVariables` (one write per step,
+shared by both flanks), not as spring parameters (one write per parameter and flank). Why not the whole law, Fourier sums included, in C++: Exudyn evaluates a symbolic
 expression as a tree without common subexpressions, so the 32-harmonic stiffness and the mesh
 phase inside it are re-evaluated in every use and every Newton iteration; measured 2.5x slower
 in ODE2RHS than the per-step Python (docs/performance.md, "rotor hot path").
@@ -28,21 +27,20 @@ def _real(x):
 
 
 class MeshVariables:
-    """k [N/m], e [m] and de/dt [m/s] of one mesh as named symbolic variables (``exudyn.symbolic.Real``)."""
+    """k [N/m], e [m] and de/dt [m/s] of one mesh as one named symbolic vector
+    (``exudyn.symbolic.Vector``, one write per step: a third of the cost of three scalar
+    writes); ``k``, ``e``, ``e_rate`` are its entries as expressions."""
 
     def __init__(self, tag: str, k: float, e: float, e_rate: float) -> None:
-        esym = exu.symbolic
-        self.k = esym.Real(f"{tag}_k", float(k))
-        self.e = esym.Real(f"{tag}_e", float(e))
-        self.e_rate = esym.Real(f"{tag}_e_rate", float(e_rate))
+        self.vector = exu.symbolic.Vector(f"{tag}_k_e_rate", [float(k), float(e), float(e_rate)])
+        self.k, self.e, self.e_rate = self.vector[0], self.vector[1], self.vector[2]
 
     def set(self, k: float, e: float, e_rate: float) -> None:
-        self.k.SetValue(k)
-        self.e.SetValue(e)
-        self.e_rate.SetValue(e_rate)
+        self.vector.SetVector([k, e, e_rate])
 
     def values(self) -> tuple[float, float, float]:
-        return self.k.Evaluate(), self.e.Evaluate(), self.e_rate.Evaluate()
+        k, e, e_rate = self.vector.Evaluate()
+        return float(k), float(e), float(e_rate)
 
 
 def flank_expr(k, c, w: float, p, pd):
