@@ -34,8 +34,10 @@ axisymmetric (the mesh has n_circumferential-fold symmetry; its reduced
 matrices are invariant under a rotation of the 1-harmonic (bending) pairs);
 (b) the gyroscopic matrix uses the shaft's steady spin Omega_0 instead of
 the actual one (speed fluctuation < 5 % of a term that is itself small: the
-shaft's own polar inertia, the gears are exact rigid bodies), likewise in
-the rotating-damping term; (c) spin softening and centrifugal prestress
+shaft's own polar inertia), likewise in the rotating-damping term and in the
+gyroscopic term of the gears folded into the shaft's matrices
+(exudyn_model.gears.hub.fold_gear_into_rotor; with ``fold=False`` the gears are
+exact rigid bodies on the seat nodes); (c) spin softening and centrifugal prestress
 (order (Omega / omega)^2, ~1 % in a few output-shaft modes) are left out; the
 FFRF body has the spin softening, not the prestress. tests/shafts/test_rotor_body.py
 measures the whole against the FFRF model and against the gyroscopic
