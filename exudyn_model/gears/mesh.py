@@ -58,7 +58,8 @@ import numpy as np
 
 from exudyn_model.gears.law import (MeshGeometry, MeshLaw, _harmonics, _k_scalar, _prediction, flank_force_scalar,
                                     mesh_error, mesh_error_rate, mesh_stiffness)
-from exudyn_model.gears.symbolic_law import MeshVariables, flank_expr, mesh_force_function
+from exudyn_model.gears.symbolic_law import (GROUP_KEY as MESH_GROUP_KEY, MeshGroup, MeshVariables, flank_expr,
+                                             mesh_force_function)
 from exudyn_model.mbs.stepping import SpinReader, keep_alive, step_updater
 from exudyn_model.physics.gear_pair import line_of_action
 
@@ -230,21 +231,16 @@ class _MeshStepUpdate:
 
 
 class _MeshVariableUpdate(_MeshStepUpdate):
-    """The per-step k, e, de/dt of _MeshStepUpdate written into the mesh's MeshVariables (three
-    symbolic-variable writes for both flanks) instead of the springs' parameters."""
-
-    def __init__(self, mbs, mesh: GearMesh, variables: MeshVariables):
-        super().__init__(mbs, mesh)
-        self.variables = variables
+    """The per-step k, e, de/dt of _MeshStepUpdate into the mesh's MeshVariables, not the springs."""
+    variables: MeshVariables | None = None
 
     def __call__(self, mbs, t, h, configuration=None):
         self.variables.set(*self.coefficients(mbs, h, configuration))
 
 
 def _symbolic_flank(mbs, spring, w):
-    """The one-flank contact law (law.flank_force; gears.symbolic_law.flank_expr) as a symbolic
-    (C++) springForceUserFunction of ``spring``, using the stiffness, damping, offset and
-    velocityOffset parameters Exudyn passes in (set per step by _MeshStepUpdate)."""
+    """The contact law (gears.symbolic_law.flank_expr) as a symbolic springForceUserFunction of
+    ``spring`` with its stiffness, damping, offset, velocityOffset (set per step, _MeshStepUpdate)."""
     w = float(w)
 
     def uf(mbs, t, itemNumber, u, v, k, d, off, voff, fd, fs, ed, fv, fz):
@@ -257,8 +253,7 @@ def _symbolic_flank(mbs, spring, w):
 
 
 def _install_symbolic_contact(mbs, mesh: GearMesh):
-    """The contact law on the drive flank (and the coast flank) as symbolic
-    (C++) springForceUserFunctions using the per-step parameters."""
+    """The contact law on the drive (and coast) flank as symbolic functions of the parameters."""
     w = mesh.law.contact_smoothing
     mesh.symbolic = mesh.user_function = _symbolic_flank(mbs, mesh.spring, w)
     if mesh.has_coast_flank:
@@ -267,13 +262,18 @@ def _install_symbolic_contact(mbs, mesh: GearMesh):
 
 def _install_symbolic_law(mbs, mesh: GearMesh):
     """Flank laws (and the linear law of the static preload) as symbolic functions of the mesh's
-    per-step MeshVariables (gears.symbolic_law), updated by a _MeshVariableUpdate."""
+    per-step MeshVariables (gears.symbolic_law), updated by the system's MeshGroup (refreshes by
+    the mesh's _MeshVariableUpdate)."""
     law = mesh.law
-    upd = _MeshVariableUpdate(mbs, mesh, None)
-    mesh.variables = upd.variables = MeshVariables(
-        f"mesh{int(mesh.spring)}", *_initial_coefficients(mbs, mesh.pinion_node, law, mesh.geometry.drive_sense))
-    if law.needs_update:
-        step_updater(mbs).add(upd)
+    upd = _MeshVariableUpdate(mbs, mesh)  # the group's per-mesh parameters, and refreshes
+    k_e = _initial_coefficients(mbs, mesh.pinion_node, law, mesh.geometry.drive_sense)
+    mesh.variables = upd.variables = MeshVariables(f"mesh{int(mesh.spring)}", *k_e)
+    if law.needs_update:  # one vectorized update for all meshes of the system (MeshGroup)
+        group = mbs.variables.get(MESH_GROUP_KEY)
+        if group is None:
+            group = mbs.variables[MESH_GROUP_KEY] = MeshGroup(step_updater(mbs))
+            step_updater(mbs).add(group)
+        group.add(upd, mesh.variables)
 
     def install(spring, flank):
         f = mesh_force_function(mbs, spring, law, mesh.variables, flank)
