@@ -101,7 +101,10 @@ class RippleUpdate:
         return r
 
     def apply(self, mbs, phase):
-        r = self.factor(phase)
+        self.write(mbs, self.factor(phase))
+
+    def write(self, mbs, r: float) -> None:
+        """Scale the springs' stiffness and damping by r."""
         for o, k, c in self.items:
             mbs.SetObjectParameter(o, "stiffness", [r * k[0], r * k[1], r * k[2]])
             mbs.SetObjectParameter(o, "damping", [r * c[0], r * c[1], r * c[2]])
@@ -124,18 +127,15 @@ class SymbolicRipple(RippleUpdate):
 
         F_i = r (k_i (d_i - offset_i) + c_i v_i)
 
-    (k, c nominal, kept in the spring's parameters), and the per step update writes r once
-    (same phase as RippleUpdate) instead of stiffness and damping of every spring. In a
-    :class:`RippleGroup` r is an entry of one of the group's symbolic vectors (`group`)."""
+    (k, c nominal, kept in the spring's parameters), and the per-step update writes r once
+    (same phase as RippleUpdate) instead of stiffness and damping of every spring. Measured
+    slower than RippleUpdate in the train (docs/performance.md, "rotor hot path": the symbolic
+    spring law costs more in the Newton iterations than the parameter writes it saves); kept as
+    the tested C++ form of the law (system.build.LAW_METHOD = "symbolic")."""
 
-    def __init__(self, mbs, bearing: Bearing, update: RippleUpdate, group: "RippleGroup | None" = None):
+    def __init__(self, mbs, bearing: Bearing, update: RippleUpdate):
         self.__dict__.update(update.__dict__)
-        self.group = group
-        if group is None:
-            self.r = exu.symbolic.Real(f"ripple{int(bearing.obj)}_r", 1.0)
-        else:
-            self.slot = group.slot()
-            self.r = group.entry(self.slot)
+        self.r = exu.symbolic.Real(f"ripple{int(bearing.obj)}_r", 1.0)
         self.functions = []
         for o, k, c in self.items:
             mbs.SetObjectParameter(o, "stiffness", list(k))
@@ -155,111 +155,22 @@ class SymbolicRipple(RippleUpdate):
 
         return uf
 
-    def apply(self, mbs, phase):
-        if self.group is None:
-            self.r.SetValue(self.factor(phase))
-        else:
-            self.group.write(self.slot, self.factor(phase))
-
-
-_GROUP_KEY = "_bearingsRippleGroup"
-
-
-class RippleGroup:
-    """The per-step update of every angle-based SymbolicRipple on an Rxyz spin node of a system
-    in one call, vectorized over the bearings: from the StepUpdater's one state read,
-    phi = order (theta + h w) (the increment dropped beyond a quarter ripple cycle) and
-    r = 1 + sum_n a_n cos(n phi + psi_n), then one write per symbolic vector of ``CHUNK`` bearings
-    (Exudyn 1.13's symbolic vectors crash from 8 entries on, shared/design/exudyn-notes.md). Same
-    numbers as the bearings' own RippleUpdate.__call__ (numpy's cos instead of math.cos:
-    round-off)."""
-
-    CHUNK = 6
-
-    def __init__(self) -> None:
-        self.items: list = []
-        self._arrays = None
-        self.vectors: list = []  # symbolic vectors of CHUNK entries
-        self.values: list = []  # their current values (Python lists)
-        self._used = 0
-
-    def slot(self) -> tuple[int, int]:
-        """A new (vector, entry) for one bearing's r."""
-        c, i = divmod(self._used, self.CHUNK)
-        if i == 0:
-            self.values.append([1.0] * self.CHUNK)
-            self.vectors.append(exu.symbolic.Vector(f"rippleGroup{id(self)}_{c}", self.values[-1]))
-        self._used += 1
-        return c, i
-
-    def entry(self, slot):
-        return self.vectors[slot[0]][slot[1]]
-
-    def write(self, slot, value: float) -> None:
-        c, i = slot
-        self.values[c][i] = value
-        self.vectors[c].SetVector(self.values[c])
-
-    def add(self, ripple: "SymbolicRipple") -> None:
-        self.items.append(ripple)
-        self._arrays = None
-
-    def _build(self, mbs):
-        n_h = max(len(r.harm) for r in self.items)
-        A, P = np.zeros((len(self.items), n_h)), np.zeros((len(self.items), n_h))
-        for i, r in enumerate(self.items):
-            for n, (a, p) in r.harm:
-                A[i, n - 1], P[i, n - 1] = a, p
-        idx = np.array([mbs.GetNodeODE2Index(r.reader.node) + 5 for r in self.items])
-        ref = np.array([float(mbs.GetNode(r.reader.node)["referenceCoordinates"][5]) for r in self.items])
-        order = np.array([r.order for r in self.items])
-        self._arrays = idx, ref, order, A, P, np.arange(1, n_h + 1, dtype=float)
-
-    def __call__(self, mbs, t, h):
-        state = step_updater(mbs).start_of_step_state(mbs)
-        if state is None:
-            for r in self.items:
-                r(mbs, t, h)
-            return
-        if self._arrays is None:
-            self._build(mbs)
-        idx, ref, order, A, P, n = self._arrays
-        q, q_t = state
-        dth = h * q_t[idx]
-        dth = np.where(np.abs(order * dth) > 0.5 * math.pi, 0.0, dth)
-        phase = order * (ref + q[idx] + dth)
-        r = 1.0 + np.sum(A * np.cos(phase[:, None] * n + P), axis=1)
-        for item, value in zip(self.items, r.tolist()):
-            self.values[item.slot[0]][item.slot[1]] = value
-        for vector, values in zip(self.vectors, self.values):
-            vector.SetVector(values)
-
-    def refresh(self, mbs, configuration):
-        for r in self.items:
-            r.refresh(mbs, configuration)
+    def write(self, mbs, r: float) -> None:
+        self.r.SetValue(r)
 
 
 def symbolic_ripple(mbs, bearing: Bearing) -> bool:
     """Replace the bearing's per-step ripple update (a :class:`RippleUpdate` on Cartesian
-    spring-dampers) by a :class:`SymbolicRipple`; returns False (and changes nothing) for
-    a bearing without one, or with another update (the 6x6 matrix bushing's)."""
+    spring-dampers) by a :class:`SymbolicRipple`; returns False (and changes nothing) for a
+    bearing without one, or with another update (the 6x6 matrix bushing's)."""
     upd = bearing.ripple
     if type(upd) is not RippleUpdate or any(
             mbs.GetObject(o)["objectType"] != "ConnectorCartesianSpringDamper" for o in bearing.objects):
         return False
     updater = step_updater(mbs)
     updater.remove(upd)
-    if upd.reader is not None and upd.reader.is_rxyz:  # one vectorized update for all of these
-        group = mbs.variables.get(_GROUP_KEY)
-        if group is None:
-            group = mbs.variables[_GROUP_KEY] = RippleGroup()
-            updater.add(group)
-        bearing.ripple = SymbolicRipple(mbs, bearing, upd, group)
-        group.add(bearing.ripple)
-    else:
-        bearing.ripple = SymbolicRipple(mbs, bearing, upd)
-        updater.add(bearing.ripple)
-    keep_alive(mbs, bearing.ripple)
+    bearing.ripple = SymbolicRipple(mbs, bearing, upd)
+    updater.add(bearing.ripple)
     return True
 
 

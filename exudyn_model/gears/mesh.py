@@ -58,8 +58,7 @@ import numpy as np
 
 from exudyn_model.gears.law import (MeshGeometry, MeshLaw, _harmonics, _k_scalar, _prediction, flank_force_scalar,
                                     mesh_error, mesh_error_rate, mesh_stiffness)
-from exudyn_model.gears.symbolic_law import (GROUP_KEY as MESH_GROUP_KEY, MeshGroup, MeshVariables, flank_expr,
-                                             mesh_force_function)
+from exudyn_model.gears.symbolic_law import MeshVariables, flank_expr, mesh_force_function
 from exudyn_model.mbs.stepping import SpinReader, keep_alive, step_updater
 from exudyn_model.physics.gear_pair import line_of_action
 
@@ -213,7 +212,9 @@ class _MeshStepUpdate:
         return k, 0.0, 0.0
 
     def __call__(self, mbs, t, h, configuration=None):
-        k, e, ed = self.coefficients(mbs, h, configuration)
+        self.set(mbs, *self.coefficients(mbs, h, configuration))
+
+    def set(self, mbs, k, e, ed):
         set_ = mbs.SetObjectParameter
         set_(self.spring, "stiffness", k)
         if self.er > 0:
@@ -234,8 +235,8 @@ class _MeshVariableUpdate(_MeshStepUpdate):
     """The per-step k, e, de/dt of _MeshStepUpdate into the mesh's MeshVariables, not the springs."""
     variables: MeshVariables | None = None
 
-    def __call__(self, mbs, t, h, configuration=None):
-        self.variables.set(*self.coefficients(mbs, h, configuration))
+    def set(self, mbs, k, e, ed):
+        self.variables.set(k, e, ed)
 
 
 def _symbolic_flank(mbs, spring, w):
@@ -262,18 +263,13 @@ def _install_symbolic_contact(mbs, mesh: GearMesh):
 
 def _install_symbolic_law(mbs, mesh: GearMesh):
     """Flank laws (and the linear law of the static preload) as symbolic functions of the mesh's
-    per-step MeshVariables (gears.symbolic_law), updated by the system's MeshGroup (refreshes by
-    the mesh's _MeshVariableUpdate)."""
+    per-step MeshVariables (gears.symbolic_law), set by a _MeshVariableUpdate."""
     law = mesh.law
-    upd = _MeshVariableUpdate(mbs, mesh)  # the group's per-mesh parameters, and refreshes
+    upd = _MeshVariableUpdate(mbs, mesh)
     k_e = _initial_coefficients(mbs, mesh.pinion_node, law, mesh.geometry.drive_sense)
     mesh.variables = upd.variables = MeshVariables(f"mesh{int(mesh.spring)}", *k_e)
-    if law.needs_update:  # one vectorized update for all meshes of the system (MeshGroup)
-        group = mbs.variables.get(MESH_GROUP_KEY)
-        if group is None:
-            group = mbs.variables[MESH_GROUP_KEY] = MeshGroup(step_updater(mbs))
-            step_updater(mbs).add(group)
-        group.add(upd, mesh.variables)
+    if law.needs_update:
+        step_updater(mbs).add(upd)
 
     def install(spring, flank):
         f = mesh_force_function(mbs, spring, law, mesh.variables, flank)

@@ -8,20 +8,18 @@ the flank approach is evaluated by Exudyn in C++ in every Newton iteration::
     coast flank:  the same with p = delta_c - (b - e),  p' = delta_c' + de/dt
     linear law (Eq. 9, and the static preload): F = k (delta - e) + c (delta' - de/dt)
 
-k, e and de/dt enter as the named symbolic vector of :class:`MeshVariables` (one write per step,
-shared by both flanks; :class:`MeshGroup` computes them for all meshes of a system in one call),
-not as spring parameters (one write per parameter and flank). Why not the whole law, Fourier
-sums included, in C++: Exudyn evaluates a symbolic expression as a tree without common subexpressions, so the 32-harmonic stiffness and the mesh
-phase inside it are re-evaluated in every use and every Newton iteration; measured 2.5x slower
-in ODE2RHS than the per-step Python (docs/performance.md, "rotor hot path").
+k, e and de/dt enter as the named symbolic variables of :class:`MeshVariables` (three writes per
+step, shared by both flanks) instead of spring parameters (six writes per step with a coast
+flank). Measured (docs/performance.md, "rotor hot path"): this is not faster than the parameter
+path of method "step", which therefore stays the train's; and the whole law in C++, Fourier
+sums included, is slower still: Exudyn evaluates a symbolic expression as a tree without
+common subexpressions, so the 32-harmonic stiffness and the mesh phase inside it are
+re-evaluated in every use and every Newton iteration (ODE2RHS 2.5x).
 """
 from __future__ import annotations
 
-import math
-
 import exudyn as exu
 from exudyn.advancedUtilities import CreateSymbolicUserFunction
-import numpy as np
 
 from exudyn_model.gears.law import MeshLaw
 
@@ -31,20 +29,22 @@ def _real(x):
 
 
 class MeshVariables:
-    """k [N/m], e [m] and de/dt [m/s] of one mesh as one named symbolic vector
-    (``exudyn.symbolic.Vector``, one write per step: a third of the cost of three scalar
-    writes); ``k``, ``e``, ``e_rate`` are its entries as expressions."""
+    """k [N/m], e [m] and de/dt [m/s] of one mesh as named symbolic variables
+    (``exudyn.symbolic.Real``), the expressions the flank laws use."""
 
     def __init__(self, tag: str, k: float, e: float, e_rate: float) -> None:
-        self.vector = exu.symbolic.Vector(f"{tag}_k_e_rate", [float(k), float(e), float(e_rate)])
-        self.k, self.e, self.e_rate = self.vector[0], self.vector[1], self.vector[2]
+        esym = exu.symbolic
+        self.k = esym.Real(f"{tag}_k", float(k))
+        self.e = esym.Real(f"{tag}_e", float(e))
+        self.e_rate = esym.Real(f"{tag}_e_rate", float(e_rate))
 
     def set(self, k: float, e: float, e_rate: float) -> None:
-        self.vector.SetVector([k, e, e_rate])
+        self.k.SetValue(k)
+        self.e.SetValue(e)
+        self.e_rate.SetValue(e_rate)
 
     def values(self) -> tuple[float, float, float]:
-        k, e, e_rate = self.vector.Evaluate()
-        return float(k), float(e), float(e_rate)
+        return self.k.Evaluate(), self.e.Evaluate(), self.e_rate.Evaluate()
 
 
 def flank_expr(k, c, w: float, p, pd):
@@ -84,61 +84,3 @@ def mesh_force_function(mbs, spring, law: MeshLaw, variables: MeshVariables, fla
 
     return CreateSymbolicUserFunction(mbs, uf, "springForceUserFunction", spring)
 
-
-GROUP_KEY = "_gearsMeshGroup"
-
-
-class MeshGroup:
-    """The per-step k, e, de/dt of every 'symbolic' mesh of a system in one call, vectorized
-    over the meshes and harmonics, from the StepUpdater's one state read::
-
-        th1 = s (theta_ref + q5),  w1 = s q5',  x = z1 (th1 + dth1)   (dth1 = h w1, or 0 beyond
-        a quarter mesh cycle: law._prediction),  k = k0 + sum_n a_n cos(n x) + b_n sin(n x),
-        e = e_r sin(x + phi),  de/dt = e_r z1 w1 cos(x + phi)
-
-    then one symbolic-vector write per mesh. The same numbers as the meshes' own per-step
-    update (which stays for refreshes): numpy's cos(n x) instead of the angle-addition
-    recurrence, round-off. `updater`: the system's StepUpdater (its start-of-step state)."""
-
-    def __init__(self, updater) -> None:
-        self.updater = updater
-        self.items: list = []  # (update, variables): the meshes' own per-step updates
-        self._arrays = None
-
-    def add(self, update, variables) -> None:
-        self.items.append((update, variables))
-        self._arrays = None
-
-    def _build(self, mbs):
-        n_h = max([len(u.harm) for u, _ in self.items] + [1])
-        A, B = np.zeros((len(self.items), n_h)), np.zeros((len(self.items), n_h))
-        for i, (u, _) in enumerate(self.items):
-            for n, (a, b) in enumerate(u.harm):
-                A[i, n], B[i, n] = a, b
-        idx = np.array([mbs.GetNodeODE2Index(u.reader.node) + 5 for u, _ in self.items])
-        ref = np.array([float(mbs.GetNode(u.reader.node)["referenceCoordinates"][5]) for u, _ in self.items])
-        col = np.array([[getattr(u, k) for u, _ in self.items] for k in ("sense", "z", "k0", "er", "phi")])
-        self._arrays = idx, ref, col, A, B, np.arange(1, n_h + 1, dtype=float)
-
-    def __call__(self, mbs, t, h):
-        state = self.updater.start_of_step_state(mbs)
-        if state is None:
-            for u, _ in self.items:
-                u(mbs, t, h)
-            return
-        if self._arrays is None:
-            self._build(mbs)
-        idx, ref, (sense, z, k0, er, phi), A, B, n = self._arrays
-        q, q_t = state
-        th, w = sense * (ref + q[idx]), sense * q_t[idx]
-        d = h * w
-        x = z * (th + np.where(np.abs(z * d) <= 0.5 * math.pi, d, 0.0))
-        nx = x[:, None] * n
-        k = k0 + np.sum(A * np.cos(nx) + B * np.sin(nx), axis=1)
-        e, e_t = er * np.sin(x + phi), er * z * w * np.cos(x + phi)
-        for (_, var), values in zip(self.items, np.column_stack([k, e, e_t]).tolist()):
-            var.vector.SetVector(values)
-
-    def refresh(self, mbs, configuration):
-        for u, _ in self.items:
-            u.refresh(mbs, configuration)

@@ -79,10 +79,11 @@ class TrainModel:
 # single-flank composite tolerance f_i' (ISO 1328-1:1995 = GB/T 10095.1), e_r = combined f_i' / 2 along
 # the line of action (physics.mesh_error; docs/gear_accuracy.md)
 MESH_ERROR_TOLERANCE = {"tolerance": "f_i'", "edition": "1995", "combination": "rss"}
-# how the mesh and bearing-ripple laws run in the step: "symbolic" = in C++ (gears.symbolic_law,
-# bearings.base.SymbolicRipple; no per-step Python), "step" = per-step Python parameter writes,
-# "python" (meshes only) = the per-Newton-iteration Python reference (docs/performance.md)
-LAW_METHOD = "symbolic"
+# how the mesh and bearing-ripple laws run in the step: "step" = the per-step Python values written into
+# the connectors' parameters (the fastest, measured), "symbolic" = the same values as symbolic variables of
+# symbolic (C++) connector laws (gears.symbolic_law, bearings.base.SymbolicRipple), "python" (meshes only) =
+# the per-Newton-iteration Python reference (docs/performance.md, "rotor hot path")
+LAW_METHOD = "step"
 # rotor shafts: fold the gears into the shafts' constant matrices (gears.hub.fold_gear_into_rotor)
 FOLD_GEARS = True
 

@@ -70,9 +70,8 @@ def test_symbolic_mesh_matches_step_path(contact):
 
 @pytest.mark.parametrize("angle_based, node_type", [(False, "EP"), (True, "EP"), (True, "Rxyz")])
 def test_symbolic_ripple_matches_step_path(angle_based, node_type):
-    """Ball-pass ripple as one symbolic variable per bearing (bearings.base.SymbolicRipple; on
-    Rxyz spin nodes all bearings in one vectorized RippleGroup) against the per-step Python
-    update (RippleUpdate: r(phi) written into stiffness and damping): a spinning rigid shaft
+    """Ball-pass ripple as one symbolic variable per bearing (bearings.base.SymbolicRipple) against
+    the per-step Python update (RippleUpdate: r(phi) written into stiffness and damping): a spinning rigid shaft
     (Euler parameters: unwrapped angle; Rxyz: the spin coordinate) on a locating and a free
     bearing under a lateral and an axial load; the support forces agree to the Newton tolerance
     (1e-6 of their peak), while the ripple moves them by > 1 % (so the comparison can fail)."""

@@ -1,13 +1,13 @@
 """The rotor train's fast path (issue 13 items 1-2) against the path before it.
 
-Fast path: mesh k, e, de/dt and the bearing ripple factor handed to symbolic (C++) laws as
-symbolic variables (gears.symbolic_law, bearings.base.SymbolicRipple), the engine's coupling
-log from sensors, the gears folded into the rotor shafts' constant matrices
-(gears.hub.fold_gear_into_rotor) and the engine body with a constant mass matrix. Reference:
-the same build with the per-step parameter writes, gears as ObjectRigidBody on the seat nodes
-and the engine as a rigid body (system.build.LAW_METHOD = "step", FOLD_GEARS = False,
-engine.drive.CONSTANT_MASS_ENGINE = False), i.e. the train as it was. And for the folding
-alone: Exudyn's own linearization of the rigid gear body on the spinning seat node.
+Fast path (the default): the gears folded into the rotor shafts' constant matrices
+(gears.hub.fold_gear_into_rotor), the engine body with a constant mass matrix, the engine's
+coupling log from sensors. Reference: the same build with the gears as ObjectRigidBody on the
+seat nodes and the engine as a rigid body (system.build.FOLD_GEARS = False,
+engine.drive.CONSTANT_MASS_ENGINE = False), i.e. the train as it was. The C++ form of the laws
+(system.build.LAW_METHOD = "symbolic": gears.symbolic_law, bearings.base.SymbolicRipple)
+against the per-step parameter path of the default. And for the folding alone: Exudyn's own
+linearization of the rigid gear body on the spinning seat node.
 """
 import numpy as np
 import pytest
@@ -28,10 +28,12 @@ from exudyn_model.system.simulate import run  # noqa: E402
 T_END = 0.01
 
 
-def _run(fast: bool):
+VARIANTS = {"fast": ("step", True, True), "old": ("step", False, False), "symbolic": ("symbolic", True, True)}
+
+
+def _run(variant: str):
     saved = build.LAW_METHOD, build.FOLD_GEARS, drive.CONSTANT_MASS_ENGINE
-    if not fast:
-        build.LAW_METHOD, build.FOLD_GEARS, drive.CONSTANT_MASS_ENGINE = "step", False, False
+    build.LAW_METHOD, build.FOLD_GEARS, drive.CONSTANT_MASS_ENGINE = VARIANTS[variant]
     try:
         model = build.build_train(load_train(), ModelOptions(shafts="rotor"))
         return model, run(model, SolverSettings(t_end=T_END), progress=False)
@@ -41,7 +43,7 @@ def _run(fast: bool):
 
 @pytest.fixture(scope="module")
 def runs():
-    return {fast: _run(fast) for fast in (True, False)}
+    return {v: _run(v) for v in VARIANTS}
 
 
 def _rel(a, b):
@@ -54,7 +56,7 @@ def test_fast_path_mesh_and_bearing_forces_equal_the_old_path(runs):
     RMS of their fluctuation (the issue's bound), the coast flanks and every bearing force
     within 1 % (their fluctuation is 10-100x smaller than the mesh forces'), the engine torque
     and coupling loads within 0.1 %."""
-    (_, new), (_, old) = runs[True], runs[False]
+    (_, new), (_, old) = runs["fast"], runs["old"]
     assert new.completed and old.completed
     assert np.array_equal(new.t, old.t)
     rel = {}
@@ -73,50 +75,28 @@ def test_fast_path_mesh_and_bearing_forces_equal_the_old_path(runs):
     assert max(rel[k] for k in ("engine:torque", "coupling:Fx", "coupling:Fy")) < 1e-3, rel
 
 
-def test_fast_path_has_constant_mass_and_no_parameter_writes(runs, monkeypatch):
+def test_fast_path_has_no_rigid_bodies(runs):
     """Every ODE2 object of the fast rotor train is an ObjectGenericODE2 with constant matrices
     (no ObjectRigidBody: gears folded, engine constant-mass; the old path has five), so Exudyn
-    reuses the mass matrix (docs/performance.md: its massMatrix timer drops from 13-16 % of the
-    step to 0), and a time step writes no object parameter and one load parameter (the engine
-    torque); the old path writes 36 object parameters per step."""
+    reuses the mass matrix (docs/performance.md: its massMatrix timer drops to 0)."""
     def rigid_bodies(model):
         mbs = model.mbs
         return sum(mbs.GetObject(i)["objectType"] == "RigidBody" for i in range(mbs.systemData.NumberOfObjects()))
 
-    assert rigid_bodies(runs[True][0]) == 0
-    assert rigid_bodies(runs[False][0]) == 5  # four gears and the engine
-    writes = {}
-    for fast in (True, False):
-        saved = build.LAW_METHOD, build.FOLD_GEARS, drive.CONSTANT_MASS_ENGINE
-        if not fast:
-            build.LAW_METHOD, build.FOLD_GEARS, drive.CONSTANT_MASS_ENGINE = "step", False, False
-        try:
-            model = build.build_train(load_train(), ModelOptions(shafts="rotor"))
-        finally:
-            build.LAW_METHOD, build.FOLD_GEARS, drive.CONSTANT_MASS_ENGINE = saved
-        count = {"object": 0, "load": 0}
-        obj, load = exu.MainSystem.SetObjectParameter, exu.MainSystem.SetLoadParameter
+    assert rigid_bodies(runs["fast"][0]) == 0
+    assert rigid_bodies(runs["old"][0]) == 5  # four gears and the engine
 
-        def count_object(self, *a, **k):
-            count["object"] += 1
-            return obj(self, *a, **k)
 
-        def count_load(self, *a, **k):
-            count["load"] += 1
-            return load(self, *a, **k)
-
-        st = SolverSettings(t_end=2e-4)
-        model.mbs.Assemble()
-        from exudyn_model.system.simulate import static_preload
-        static_preload(model, st)
-        monkeypatch.setattr(exu.MainSystem, "SetObjectParameter", count_object)
-        monkeypatch.setattr(exu.MainSystem, "SetLoadParameter", count_load)
-        from exudyn_model.mbs.solve import exudyn_settings
-        model.mbs.SolveDynamic(exudyn_settings(st), autoAssemble=False)
-        monkeypatch.undo()
-        writes[fast] = {k: v / st.n_steps for k, v in count.items()}
-    assert writes[True] == {"object": 0.0, "load": 1.0}, writes
-    assert writes[False]["object"] >= 30, writes
+def test_symbolic_laws_equal_the_parameter_path_in_the_train(runs):
+    """LAW_METHOD "symbolic" (mesh k, e, de/dt and the ripple factors as symbolic variables of
+    symbolic connector laws) against the default per-step parameter writes: the same numbers
+    enter the same laws, so mesh and bearing forces agree to the Newton tolerance (1e-5 of the
+    fluctuation; measured ~1e-8)."""
+    (_, sym), (_, ref) = runs["symbolic"], runs["fast"]
+    for key in ref.signals:
+        if key.startswith(("mesh:", "bearing:")) and key.endswith(("force", "Fx", "Fy", "Fz")):
+            if np.std(ref[key]) > 1.0:
+                assert _rel(ref[key], sym[key]) < 1e-5, key
 
 
 @pytest.mark.parametrize("omega", [0.0, 300.0])
