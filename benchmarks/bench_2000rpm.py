@@ -18,8 +18,8 @@ case into the next:
   rotor-python the same with rotor shafts (where the Python callbacks are a larger share)
   rotor-unfolded the rotor case with the gears as rigid bodies on the seat nodes and the engine as a
                rigid body (no constant mass matrix: the state before issue 13 item 2)
-  rotor-step   rotor-unfolded with the per-step parameter writes of the mesh and ripple laws
-               (``build.LAW_METHOD = "step"``: the state before issue 13 item 1)
+  rotor-symbolic the rotor case with the mesh and ripple laws as symbolic (C++) connector laws of
+               per-step symbolic variables (``build.LAW_METHOD = "symbolic"``; measured slower)
   rotor-linear the rotor case with the linear mesh law of paper Eq. 9 (``mesh_law="linear"``)
                instead of the default contact law (separation, backlash, coast flank)
   rigid-linear, ffrf-linear  likewise
@@ -59,7 +59,7 @@ CHECKOUT_ENV = "BENCH_CHECKOUT"  # the checkout whose packages a worker imports 
 sys.path.insert(0, os.environ.get(CHECKOUT_ENV) or str(Path(__file__).resolve().parents[1]))
 
 CASES = ("ffrf", "rotor", "rigid", "ffrf-python", "rotor-python", "rotor-linear")
-OPTIONAL_CASES = ("rigid-linear", "ffrf-linear", "rotor-unfolded", "rotor-step")
+OPTIONAL_CASES = ("rigid-linear", "ffrf-linear", "rotor-unfolded", "rotor-symbolic")
 BASELINE_CASES = ("ffrf-interface", "ffrf-full-boundary")
 
 
@@ -116,13 +116,15 @@ def worker(case: str, t_end: float, step: float) -> dict:
 
     if case == "ffrf-interface":
         _patch_baseline()
-    if case in ("rotor-unfolded", "rotor-step"):
+    if case == "rotor-unfolded":
         import exudyn_model.engine.drive as drive
         import exudyn_model.system.build as build
 
         build.FOLD_GEARS = drive.CONSTANT_MASS_ENGINE = False
-        if case == "rotor-step":
-            build.LAW_METHOD = "step"
+    if case == "rotor-symbolic":
+        import exudyn_model.system.build as build
+
+        build.LAW_METHOD = "symbolic"
     if case.endswith("-python"):
         import functools
         import exudyn_model.system.build as build
