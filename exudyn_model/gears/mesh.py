@@ -27,7 +27,7 @@ and velocityOffset (= de/dt) once per time step at the predicted end-of-step
 pinion angle, the Newton iteration stays in C++; the contact law
 (mesh_law module docstring) is a symbolic (C++) user function on top. Method
 'python' evaluates the whole law in a Python user function in every Newton
-iteration (reference, slow). Method 'symbolic' (the train's) evaluates k, e, de/dt per step as
+iteration (reference, slow). Method 'symbolic' (an option; measured no faster) evaluates k, e, de/dt per step as
 'step' does, but hands them to symbolic (C++) flank laws as three symbolic variables shared by
 both flanks (exudyn_model.gears.symbolic_law) instead of six parameter writes, and the linear law
 too is a symbolic function. The gear nodes must be ``NodeRigidBodyRxyz``
