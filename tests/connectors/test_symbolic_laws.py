@@ -18,7 +18,7 @@ import pytest
 exu = pytest.importorskip("exudyn")
 
 from exudyn_model.gears.law import MeshLaw, flank_force  # noqa: E402
-from tests.connectors.test_connectors import C_MESH, RB1, W_2000, Z1, build_pair, run, start_from_static  # noqa: E402,F401
+from tests.connectors.test_connectors import C_MESH, RB1, W_2000, Z1, build_pair, run, start_from_static  # noqa: E402
 
 T = 1500.0
 LAW = MeshLaw(k0=9.3e8, z_pinion=Z1, cos_coeffs=(1.5e8, -4e7, 1e7), sin_coeffs=(0.0, 3e7), error_amplitude=5e-6,
@@ -87,9 +87,9 @@ def test_symbolic_ripple_matches_step_path(angle_based, node_type):
     for method in ("none", "step", "symbolic"):
         SC = exu.SystemContainer()
         mbs = SC.AddSystem()
+        nt = exu.NodeType.RotationEulerParameters if node_type == "EP" else exu.NodeType.RotationRxyz
         rb = mbs.CreateRigidBody(inertia=InertiaCylinder(RHO, 0.3, 0.05, axis=2), initialAngularVelocity=[0, 0, W_2000],
-                                 returnDict=True, nodeType=exu.NodeType.RotationEulerParameters if node_type == "EP"
-                                 else exu.NodeType.RotationRxyz)
+                                 returnDict=True, nodeType=nt)
         kw = dict(ball_pass_order=6.4) if angle_based else dict(ball_pass_frequency=213.0)
         amps = (0.05, 0.01) if method != "none" else (0.0, 0.0)
         brs = []
