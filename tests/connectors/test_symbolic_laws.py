@@ -88,8 +88,8 @@ def test_symbolic_ripple_matches_step_path(angle_based, node_type):
         SC = exu.SystemContainer()
         mbs = SC.AddSystem()
         nt = exu.NodeType.RotationEulerParameters if node_type == "EP" else exu.NodeType.RotationRxyz
-        rb = mbs.CreateRigidBody(inertia=InertiaCylinder(RHO, 0.3, 0.05, axis=2), initialAngularVelocity=[0, 0, W_2000],
-                                 returnDict=True, nodeType=nt)
+        rb = mbs.CreateRigidBody(inertia=InertiaCylinder(RHO, 0.3, 0.05, axis=2),
+                                 initialAngularVelocity=[0, 0, W_2000], returnDict=True, nodeType=nt)
         kw = dict(ball_pass_order=6.4) if angle_based else dict(ball_pass_frequency=213.0)
         amps = (0.05, 0.01) if method != "none" else (0.0, 0.0)
         brs = []
