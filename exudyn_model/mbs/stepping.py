@@ -136,6 +136,7 @@ class SpinReader:
         self._exu = exu
         self.node = node
         self._index = None  # the node's first ODE2 coordinate (known after Assemble)
+        self._updater = None
         d = mbs.GetNode(node)
         self.node_type = str(d["nodeType"])
         self.is_rxyz = self.node_type == "RigidBodyRxyz"
@@ -171,7 +172,10 @@ class SpinReader:
         OV = exu.OutputVariableType
         cfg = exu.ConfigurationType.StartOfStep if configuration is None else configuration
         if self.is_rxyz:
-            upd = mbs.variables.get(_UPDATER_KEY) if configuration is None else None
+            upd = None
+            if configuration is None:  # the system's StepUpdater, looked up once (it lives as long as mbs)
+                upd = self._updater if self._updater is not None else mbs.variables.get(_UPDATER_KEY)
+                self._updater = upd
             state = upd.start_of_step_state(mbs) if upd is not None else None
             if state is not None:  # inside a step: the step's one read of all coordinates
                 if self._index is None:
