@@ -61,7 +61,7 @@ def build_variant(name: str, settings):
     model.mbs.Assemble()
     simulate.static_preload(model, settings)
     if name == "rotor-frozen":
-        step_updater(model.mbs)._functions = []  # noqa: SLF001 (a benchmark of the floor, nothing else)
+        step_updater(model.mbs)._functions = []  # the floor: no per-step laws at all
     return model
 
 
