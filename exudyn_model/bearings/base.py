@@ -12,11 +12,12 @@ from dataclasses import dataclass, field
 import math
 
 import exudyn as exu
+from exudyn.advancedUtilities import CreateSymbolicUserFunction
 from exudyn.itemInterface import MarkerBodyPosition, ObjectGround, SensorObject, VObjectGround
 import numpy as np
 
 from exudyn_model.bearings.law import BearingLaw
-from exudyn_model.mbs.stepping import SpinReader
+from exudyn_model.mbs.stepping import SpinReader, keep_alive, step_updater
 
 
 @dataclass
@@ -42,6 +43,7 @@ class Bearing:
     force_sign: float = 1.0
     static_force_sign: float | None = None
     sensors: list = field(default_factory=list)
+    ripple: object = None  # the per-step RippleUpdate, the SymbolicRipple that replaced it, or None
 
     @property
     def obj(self):
@@ -99,7 +101,10 @@ class RippleUpdate:
         return r
 
     def apply(self, mbs, phase):
-        r = self.factor(phase)
+        self.write(mbs, self.factor(phase))
+
+    def write(self, mbs, r: float) -> None:
+        """Scale the springs' stiffness and damping by r."""
         for o, k, c in self.items:
             mbs.SetObjectParameter(o, "stiffness", [r * k[0], r * k[1], r * k[2]])
             mbs.SetObjectParameter(o, "damping", [r * c[0], r * c[1], r * c[2]])
@@ -114,6 +119,59 @@ class RippleUpdate:
                 dth = 0.0
             phase = self.order * (th + dth)
         self.apply(mbs, phase)
+
+
+class SymbolicRipple(RippleUpdate):
+    """:class:`RippleUpdate` whose factor r(phi) goes to C++ as one symbolic variable: each
+    Cartesian spring-damper of the bearing gets the symbolic springForceUserFunction
+
+        F_i = r (k_i (d_i - offset_i) + c_i v_i)
+
+    (k, c nominal, kept in the spring's parameters), and the per-step update writes r once
+    (same phase as RippleUpdate) instead of stiffness and damping of every spring. Measured
+    slower than RippleUpdate in the train (docs/performance.md, "rotor hot path": the symbolic
+    spring law costs more in the Newton iterations than the parameter writes it saves); kept as
+    the tested C++ form of the law (system.build.LAW_METHOD = "symbolic")."""
+
+    def __init__(self, mbs, bearing: Bearing, update: RippleUpdate):
+        self.__dict__.update(update.__dict__)
+        self.r = exu.symbolic.Real(f"ripple{int(bearing.obj)}_r", 1.0)
+        self.functions = []
+        for o, k, c in self.items:
+            mbs.SetObjectParameter(o, "stiffness", list(k))
+            mbs.SetObjectParameter(o, "damping", list(c))
+            f = CreateSymbolicUserFunction(mbs, self._function(k, c), "springForceUserFunction", o)
+            mbs.SetObjectParameter(o, "springForceUserFunction", f)
+            keep_alive(mbs, f)
+            self.functions.append(f)
+        self.apply(mbs, self.phase0(mbs))
+
+    def _function(self, k, c):
+        esym, r = exu.symbolic, self.r
+
+        def uf(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset):
+            return [r * (esym.Real(k[i]) * (displacement[i] - offset[i]) + esym.Real(c[i]) * velocity[i])
+                    for i in range(3)]
+
+        return uf
+
+    def write(self, mbs, r: float) -> None:
+        self.r.SetValue(r)
+
+
+def symbolic_ripple(mbs, bearing: Bearing) -> bool:
+    """Replace the bearing's per-step ripple update (a :class:`RippleUpdate` on Cartesian
+    spring-dampers) by a :class:`SymbolicRipple`; returns False (and changes nothing) for a
+    bearing without one, or with another update (the 6x6 matrix bushing's)."""
+    upd = bearing.ripple
+    if type(upd) is not RippleUpdate or any(
+            mbs.GetObject(o)["objectType"] != "ConnectorCartesianSpringDamper" for o in bearing.objects):
+        return False
+    updater = step_updater(mbs)
+    updater.remove(upd)
+    bearing.ripple = SymbolicRipple(mbs, bearing, upd)
+    updater.add(bearing.ripple)
+    return True
 
 
 def add_bearing_sensor(mbs, bearing: Bearing, store=True):

@@ -20,7 +20,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Protocol
 
-from exudyn.itemInterface import LoadTorqueVector
+import exudyn as exu
+from exudyn.itemInterface import LoadTorqueVector, SensorNode, SensorObject
 import numpy as np
 
 from exudyn_model.config import parts as tp
@@ -31,6 +32,10 @@ from exudyn_model.engine.inertia import add_engine_body, engine_inertia
 from exudyn_model.mbs.stepping import SpinReader, step_updater
 from exudyn_model.physics.engine_orders import torque_fourier
 from exudyn_model.physics.indicator import default_indicator
+
+# the analytic drives' engine body as a constant-mass ObjectGenericODE2 with rotor shafts
+# (engine.inertia.add_engine_body); False: a rigid body, as before
+CONSTANT_MASS_ENGINE = True
 
 
 @dataclass
@@ -75,7 +80,19 @@ class EngineAndGovernor:
         # the series at the speed w0, rescaled by (w / w0)^2 at the actual speed w
         self.ramp = None
         self.inertia_series = None
-        self.log_t, self.log_T, self.log_applied, self.log_force = [], [], [], []
+        self._log_t, self._log_T, self.log_applied, self._log_force = [], [], [], []
+
+    @property
+    def log_t(self) -> list:
+        return self._log_t
+
+    @property
+    def log_T(self) -> list:
+        return self._log_T
+
+    @property
+    def log_force(self) -> list:
+        return self._log_force
 
     def engine_torque(self, theta, w=None):
         """T(theta) [N m] of the series at crank angle theta [rad]; with ``inertia_series`` set and the
@@ -95,10 +112,11 @@ class EngineAndGovernor:
             return self.w0, 0.0
         return self.ramp.speed(t), self.J_eq * self.ramp.acceleration(t)
 
-    def __call__(self, mbs, t_end, h):
-        if self.static:
-            mbs.SetLoadParameter(self.load, "loadVector", [0.0, 0.0, self.sense * self.t0])
-            return
+    def governor(self, mbs, t_end, h):
+        """(theta, w, governor torque [N m], dynamic): the crank angle where the series is evaluated
+        (the predicted end-of-step angle theta + h w in a resolved time step, else the start
+        angle), the crank speed w [rad/s] and T_ff - k_p (w - w_ref) - k_i int (w - w_ref) dt
+        (rectangle rule over the steps; w_ref = w0 and T_ff = 0 without a ramp, see `reference`)."""
         th, w = self.reader.angle_rate(mbs)
         th, w = self.sense * th, self.sense * w
         dynamic = 0 < h and abs(h * w) < 1.0
@@ -110,13 +128,65 @@ class EngineAndGovernor:
             self.t_last = t_end
         else:
             err = w - w_ref
-        T = self.engine_torque(th, w) + T_ff - self.kp * err - self.ki * self.integral
+        return th, w, T_ff - self.kp * err - self.ki * self.integral, dynamic
+
+    def __call__(self, mbs, t_end, h):
+        if self.static:
+            mbs.SetLoadParameter(self.load, "loadVector", [0.0, 0.0, self.sense * self.t0])
+            return
+        th, w, g, dynamic = self.governor(mbs, t_end, h)
+        T = self.engine_torque(th, w) + g
         mbs.SetLoadParameter(self.load, "loadVector", [0.0, 0.0, self.sense * T])
         if dynamic:
-            self.log_t.append(t_end - h)
-            self.log_T.append(coupling_torque(mbs, self.coupling, self.sense))
-            self.log_force.append(coupling_load(mbs, self.coupling, self.engine_marker))
+            self.log(mbs, t_end - h)
         self.log_applied.append(T)
+
+    def log(self, mbs, t):
+        """Record the coupling torque and load of the start-of-step state (time t)."""
+        self._log_t.append(t)
+        self._log_T.append(coupling_torque(mbs, self.coupling, self.sense))
+        self._log_force.append(coupling_load(mbs, self.coupling, self.engine_marker))
+
+
+class SensorLogGovernor(EngineAndGovernor):
+    """:class:`EngineAndGovernor` whose coupling torque and load (log_t, log_T, log_force) come
+    from three sensors (the coupling's TorqueLocal and ForceLocal, the engine body's rotation) at
+    the output times instead of three output reads at the start of every step: the same states
+    (a step's start is the previous step's end), hence the same values at the output times, and
+    the per-step Python is the torque series and one load write."""
+
+    def __init__(self, mbs, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        OV = exu.OutputVariableType
+        self._mbs = mbs
+        self.sensors = [mbs.AddSensor(SensorObject(objectNumber=self.coupling, outputVariableType=ov,
+                                                   storeInternal=True)) for ov in (OV.TorqueLocal, OV.ForceLocal)]
+        self.sensors.append(mbs.AddSensor(SensorNode(nodeNumber=self.reader.node,  # the engine marker's frame
+                                                     outputVariableType=OV.RotationMatrix, storeInternal=True)))
+
+    def log(self, mbs, t):
+        pass
+
+    def _stored(self, i: int) -> np.ndarray:
+        width = 4 if i < 2 else 10
+        try:
+            d = np.array(self._mbs.GetSensorStoredData(self.sensors[i]), dtype=float, copy=True)
+        except Exception:  # nothing stored yet (before a solve)
+            return np.zeros((0, width))
+        return d if d.ndim == 2 and d.shape[1] == width else np.zeros((0, width))
+
+    @property
+    def log_t(self) -> list:
+        return self._stored(0)[:, 0].tolist()
+
+    @property
+    def log_T(self) -> list:
+        return (-self.sense * self._stored(0)[:, 3]).tolist()
+
+    @property
+    def log_force(self) -> np.ndarray:
+        F, A = self._stored(1)[:, 1:4], self._stored(2)[:, 1:10].reshape(-1, 3, 3)
+        return np.einsum("nij,nj->ni", A, F) if len(F) == len(A) else np.zeros((0, 3))
 
 
 class EngineDrive(Protocol):
@@ -148,10 +218,12 @@ class AnalyticDrive:
         series = self.series(model, precomputed)
         o, train = model.options, model.train
         shaft_in = train.shafts[0]
+        # with rotor shafts (gears folded in) every body then has a constant mass matrix
         body = add_engine_body(mbs, shaft_in.seat_position(seat), model.op.shaft_speeds[shaft_in.name],
-                               engine_inertia(train), seat_marker, train.coupling)
+                               engine_inertia(train), seat_marker, train.coupling,
+                               constant_mass=CONSTANT_MASS_ENGINE and o.shafts == "rotor")
         load = mbs.AddLoad(LoadTorqueVector(markerNumber=body.marker, loadVector=[0.0, 0.0, sense * series[0]]))
-        ctrl = EngineAndGovernor(load, SpinReader(mbs, body.node), series, sense, J_train + body.inertia.total,
+        ctrl = SensorLogGovernor(mbs, load, SpinReader(mbs, body.node), series, sense, J_train + body.inertia.total,
                                  model.op.engine_speed, o.governor_time, o.governor_integral_time,
                                  coupling=body.coupling, engine_marker=body.marker)
         step_updater(mbs).add(ctrl)

@@ -27,7 +27,10 @@ and velocityOffset (= de/dt) once per time step at the predicted end-of-step
 pinion angle, the Newton iteration stays in C++; the contact law
 (mesh_law module docstring) is a symbolic (C++) user function on top. Method
 'python' evaluates the whole law in a Python user function in every Newton
-iteration (reference, slow). The gear nodes must be ``NodeRigidBodyRxyz``
+iteration (reference, slow). Method 'symbolic' (an option; measured no faster) evaluates k, e, de/dt per step as
+'step' does, but hands them to symbolic (C++) flank laws as three symbolic variables shared by
+both flanks (exudyn_model.gears.symbolic_law) instead of six parameter writes, and the linear law
+too is a symbolic function. The gear nodes must be ``NodeRigidBodyRxyz``
 (spin = coordinate 5); the connector only needs those nodes, so it works for
 gears on rigid, rotor and FFRF shafts.
 
@@ -55,10 +58,11 @@ import numpy as np
 
 from exudyn_model.gears.law import (MeshGeometry, MeshLaw, _harmonics, _k_scalar, _prediction, flank_force_scalar,
                                     mesh_error, mesh_error_rate, mesh_stiffness)
+from exudyn_model.gears.symbolic_law import MeshVariables, flank_expr, mesh_force_function
 from exudyn_model.mbs.stepping import SpinReader, keep_alive, step_updater
 from exudyn_model.physics.gear_pair import line_of_action
 
-METHODS = ("step", "python")
+METHODS = ("step", "python", "symbolic")
 
 
 @dataclass
@@ -88,6 +92,8 @@ class GearMesh:
     coast_constraints: tuple = ()
     n_coast: np.ndarray | None = None
     coast_user_function: object = None
+    static_function: object = None  # drive-flank function of the static preload (None: Exudyn's linear law)
+    variables: object = None  # MeshVariables of method "symbolic" (k, e, de/dt of the current step)
 
     @property
     def has_coast_flank(self) -> bool:
@@ -135,10 +141,7 @@ def add_gear_mesh(mbs, pinion_node, gear_node, law: MeshLaw, geometry: MeshGeome
                          f"(rb1+rb2)/cos(pressure_angle) = {a_geo:.6g} m")
     n = line_of_action(cvec, geometry.pressure_angle, s)
     states = ((pinion_node, ref1, q01, v01), (gear_node, ref2, q02, v02))
-    th0, w0 = s * (ref1[5] + q01[5]), s * v01[5]  # pinion roll angle and speed
-    k_init = float(mesh_stiffness(law, th0))
-    e_init = float(mesh_error(law, th0))
-    ed_init = float(mesh_error_rate(law, th0, w0))
+    k_init, e_init, ed_init = _initial_coefficients(mbs, pinion_node, law, s)
     spring, aux, cons = _loa_spring(mbs, states, n, s * rb1, s * rb2, k_init, law.damping, e_init, ed_init)
     mesh = GearMesh(law=law, geometry=geometry, pinion_node=pinion_node, gear_node=gear_node,
                     method=method, n=n, spring=spring, aux_nodes=aux, constraints=cons)
@@ -149,6 +152,8 @@ def add_gear_mesh(mbs, pinion_node, gear_node, law: MeshLaw, geometry: MeshGeome
         mesh.n_coast = nc
     if method == "python":
         _install_python_law(mbs, mesh)
+    elif method == "symbolic":
+        _install_symbolic_law(mbs, mesh)
     else:
         if law.contact_loss:
             _install_symbolic_contact(mbs, mesh)
@@ -196,16 +201,23 @@ class _MeshStepUpdate:
         self.harm = _harmonics(law)
         self.er, self.phi, self.b = law.error_amplitude, law.error_phase, law.backlash
 
-    def __call__(self, mbs, t, h, configuration=None):
+    def coefficients(self, mbs, h, configuration=None):
+        """(k, e, de/dt) at the predicted end-of-step pinion roll angle (law module)."""
         th, w = self.reader.angle_rate(mbs, configuration)
         th, w = self.sense * th, self.sense * w
         x = self.z * (th + _prediction(h * w, self.z))
         k = _k_scalar(self.k0, self.harm, x)
+        if self.er > 0:
+            return k, self.er * math.sin(x + self.phi), self.er * self.z * w * math.cos(x + self.phi)
+        return k, 0.0, 0.0
+
+    def __call__(self, mbs, t, h, configuration=None):
+        self.set(mbs, *self.coefficients(mbs, h, configuration))
+
+    def set(self, mbs, k, e, ed):
         set_ = mbs.SetObjectParameter
         set_(self.spring, "stiffness", k)
         if self.er > 0:
-            e = self.er * math.sin(x + self.phi)
-            ed = self.er * self.z * w * math.cos(x + self.phi)
             set_(self.spring, "offset", e)
             set_(self.spring, "velocityOffset", ed)
         if self.coast is not None:
@@ -219,25 +231,21 @@ class _MeshStepUpdate:
         self(mbs, 0.0, 0.0, configuration)
 
 
+class _MeshVariableUpdate(_MeshStepUpdate):
+    """The per-step k, e, de/dt of _MeshStepUpdate into the mesh's MeshVariables, not the springs."""
+    variables: MeshVariables | None = None
+
+    def set(self, mbs, k, e, ed):
+        self.variables.set(k, e, ed)
+
+
 def _symbolic_flank(mbs, spring, w):
-    """The one-flank contact law (mesh_law.flank_force) as a symbolic (C++)
-    springForceUserFunction of ``spring``, using the stiffness, damping,
-    offset and velocityOffset parameters Exudyn passes in."""
-    esym = exu.symbolic
-    zero, one = esym.Real(0.0), esym.Real(1.0)
+    """The contact law (gears.symbolic_law.flank_expr) as a symbolic springForceUserFunction of
+    ``spring`` with its stiffness, damping, offset, velocityOffset (set per step, _MeshStepUpdate)."""
     w = float(w)
 
     def uf(mbs, t, itemNumber, u, v, k, d, off, voff, fd, fs, ed, fv, fz):
-        p = u - off
-        pd = v - voff
-        if w <= 0:  # plain Kelvin-Voigt contact (force jumps by c p' at impact)
-            return esym.IfThenElse(p > zero, esym.max(k * p + d * pd, zero), zero)
-        q = p + esym.Real(w)
-        inside = esym.IfThenElse(p > esym.Real(-w), one, zero)  # 1 inside the rounded zone or beyond
-        full = p >= esym.Real(w)
-        R = esym.IfThenElse(full, p, inside * q * q * esym.Real(0.25 / w))
-        dR = esym.IfThenElse(full, one, inside * q * esym.Real(0.5 / w))
-        return esym.max(k * R + d * dR * pd, zero)
+        return flank_expr(k, d, w, u - off, v - voff)
 
     sym = CreateSymbolicUserFunction(mbs, uf, "springForceUserFunction", spring)
     mbs.SetObjectParameter(spring, "springForceUserFunction", sym)
@@ -246,12 +254,43 @@ def _symbolic_flank(mbs, spring, w):
 
 
 def _install_symbolic_contact(mbs, mesh: GearMesh):
-    """The contact law on the drive flank (and the coast flank) as symbolic
-    (C++) springForceUserFunctions using the per-step parameters."""
+    """The contact law on the drive (and coast) flank as symbolic functions of the parameters."""
     w = mesh.law.contact_smoothing
     mesh.symbolic = mesh.user_function = _symbolic_flank(mbs, mesh.spring, w)
     if mesh.has_coast_flank:
         mesh.coast_user_function = _symbolic_flank(mbs, mesh.coast_spring, w)
+
+
+def _install_symbolic_law(mbs, mesh: GearMesh):
+    """Flank laws (and the linear law of the static preload) as symbolic functions of the mesh's
+    per-step MeshVariables (gears.symbolic_law), set by a _MeshVariableUpdate."""
+    law = mesh.law
+    upd = _MeshVariableUpdate(mbs, mesh)
+    k_e = _initial_coefficients(mbs, mesh.pinion_node, law, mesh.geometry.drive_sense)
+    mesh.variables = upd.variables = MeshVariables(f"mesh{int(mesh.spring)}", *k_e)
+    if law.needs_update:
+        step_updater(mbs).add(upd)
+
+    def install(spring, flank):
+        f = mesh_force_function(mbs, spring, law, mesh.variables, flank)
+        keep_alive(mbs, f)
+        mbs.SetObjectParameter(spring, "springForceUserFunction", f)
+        return f
+
+    if not law.contact_loss:
+        mesh.user_function = install(mesh.spring, "linear")
+        return
+    mesh.static_function = install(mesh.spring, "linear")
+    mesh.symbolic = mesh.user_function = install(mesh.spring, "drive")
+    if mesh.has_coast_flank:
+        mesh.coast_user_function = install(mesh.coast_spring, "coast")
+
+
+def _initial_coefficients(mbs, pinion_node, law: MeshLaw, sense: int):
+    """(k, e, de/dt) of `law` at the pinion's initial roll angle and speed (node parameters)."""
+    ref, q0, v0 = _node_state(mbs, pinion_node)
+    th0, w0 = sense * (ref[5] + q0[5]), sense * v0[5]
+    return float(mesh_stiffness(law, th0)), float(mesh_error(law, th0)), float(mesh_error_rate(law, th0, w0))
 
 
 def linear_for_static(mbs, mesh: GearMesh, linear: bool) -> None:
@@ -262,7 +301,8 @@ def linear_for_static(mbs, mesh: GearMesh, linear: bool) -> None:
     equilibrium (drive flank closed, coast flank open) both laws agree."""
     if not mesh.law.contact_loss or mesh.user_function is None:
         return
-    mbs.SetObjectParameter(mesh.spring, "springForceUserFunction", 0 if linear else mesh.user_function)
+    static = 0 if mesh.static_function is None else mesh.static_function
+    mbs.SetObjectParameter(mesh.spring, "springForceUserFunction", static if linear else mesh.user_function)
     if mesh.has_coast_flank:
         mbs.SetObjectParameter(mesh.coast_spring, "activeConnector", not linear)
 

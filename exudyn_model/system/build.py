@@ -25,11 +25,10 @@ from dataclasses import dataclass, field
 from typing import Mapping
 
 import exudyn as exu
-from exudyn.itemInterface import (MarkerNodeCoordinate, NodePointGround, ObjectConnectorCoordinate, SensorBody,
-                                  SensorNode)
+from exudyn.itemInterface import MarkerNodeCoordinate, NodePointGround, ObjectConnectorCoordinate, SensorNode
 import numpy as np
 
-from exudyn_model.bearings.base import add_bearing_sensor
+from exudyn_model.bearings.base import add_bearing_sensor, symbolic_ripple
 from exudyn_model.bearings.connector import add_bearing, bearing_model
 from exudyn_model.bearings.law import BearingLaw
 from exudyn_model.bearings.train_law import train_bearing_law
@@ -81,6 +80,13 @@ class TrainModel:
 # single-flank composite tolerance f_i' (ISO 1328-1:1995 = GB/T 10095.1), e_r = combined f_i' / 2 along
 # the line of action (physics.mesh_error; docs/gear_accuracy.md)
 MESH_ERROR_TOLERANCE = {"tolerance": "f_i'", "edition": "1995", "combination": "rss"}
+# how the mesh and bearing-ripple laws run in the step: "step" = the per-step Python values written into
+# the connectors' parameters (the fastest, measured), "symbolic" = the same values as symbolic variables of
+# symbolic (C++) connector laws (gears.symbolic_law, bearings.base.SymbolicRipple), "python" (meshes only) =
+# the per-Newton-iteration Python reference (docs/performance.md, "rotor hot path")
+LAW_METHOD = "step"
+# rotor shafts: fold the gears into the shafts' constant matrices (gears.hub.fold_gear_into_rotor)
+FOLD_GEARS = True
 
 
 def build_train(train: TrainParams, options: ModelOptions = ModelOptions(), progress=None,
@@ -121,10 +127,10 @@ def build_train(train: TrainParams, options: ModelOptions = ModelOptions(), prog
     # gears
     for g in train.gears:
         gb = add_gear(mbs, model.shafts[g.shaft], g.seat, tp.gear_params(train, g.name), op.shaft_speeds[g.shaft],
-                      gravity)
+                      gravity, fold=FOLD_GEARS and options.fold_gears)
         model.gears[g.name] = gb
-        model.sensors[f"gear:{g.name}:position"] = mbs.AddSensor(SensorBody(
-            bodyNumber=gb.body, outputVariableType=OV.Displacement, storeInternal=True))
+        model.sensors[f"gear:{g.name}:position"] = mbs.AddSensor(SensorNode(  # the gear centre is its node
+            nodeNumber=gb.node, outputVariableType=OV.Displacement, storeInternal=True))
         model.sensors[f"gear:{g.name}:omega"] = mbs.AddSensor(SensorNode(
             nodeNumber=gb.node, outputVariableType=OV.Coordinates_t, storeInternal=True))
     # gear meshes
@@ -146,7 +152,7 @@ def build_train(train: TrainParams, options: ModelOptions = ModelOptions(), prog
                       contact_smoothing=options.contact_smoothing)
         geo = MeshGeometry(pair.pinion.base_radius, pair.gear.base_radius, pair.working_pressure_angle,
                            drive_sense=op.pairs[spec.name].drive_sense)
-        mesh = add_gear_mesh(mbs, gp_.node, gg_.node, law, geo)
+        mesh = add_gear_mesh(mbs, gp_.node, gg_.node, law, geo, method=LAW_METHOD)
         model.meshes[spec.name] = mesh
         for key, sn in add_mesh_sensors(mbs, mesh).items():
             model.sensors[f"mesh:{spec.name}:{key}"] = sn
@@ -168,6 +174,8 @@ def build_train(train: TrainParams, options: ModelOptions = ModelOptions(), prog
         rigid_marker = bearing_model(law).seat_marker == "rigid"
         seat = body.seat_markers[bm.seat] if rigid_marker else body.seat_position_markers[bm.seat]
         brg = add_bearing(mbs, seat, law, spin_node=body.frame_node)
+        if LAW_METHOD == "symbolic":
+            symbolic_ripple(mbs, brg)
         add_bearing_sensor(mbs, brg)
         model.bearings[bm.name] = brg
     # engine torque + governor on the coupling seat of the input shaft, road load on the output shaft

@@ -56,6 +56,11 @@ class ModelOptions:
     default because the single-row angular-contact Eq. 8 has no tilt stiffness
     of its own but moves the support to the pressure centre, whose side
     depends on the mounting the train file does not give (docs/connectors.md).
+    fold_gears (rotor shafts): each gear's mass, inertia and gyroscopic term folded into its
+    shaft's constant matrices (gears.hub.fold_gear_into_rotor; the gyroscopic term at the steady
+    spin, like the shaft's own) — constant mass matrix, the fast default for steady runs; False
+    keeps the gears as rigid bodies, whose gyroscopic term follows the instantaneous spin (run-ups,
+    system.run_up).
     """
 
     shafts: str = "rotor"
@@ -81,6 +86,7 @@ class ModelOptions:
     coupling: str = "two-stage"
     crankshaft: str = "rigid"
     bearing_tilt: bool = False
+    fold_gears: bool = True
 
     def __post_init__(self) -> None:
 

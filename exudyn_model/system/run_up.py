@@ -66,7 +66,9 @@ def build_run_up(train: TrainParams, ramp: SpeedRamp, options: ModelOptions = Mo
                          "series is a steady-speed engine run; the coupled engine has its own governor)")
     if follow_spin and options.shafts != "rotor":
         raise ValueError(f"follow_spin is for shafts 'rotor' only, got shafts {options.shafts!r}")
-    model = build_train(train, options, progress=progress)
+    # the gears stay rigid bodies, whose gyroscopic term follows the instantaneous spin: folded into a rotor
+    # shaft's constant matrices it would stay at the start speed's (ModelOptions.fold_gears; docs/run_up.md)
+    model = build_train(train, replace(options, fold_gears=False), progress=progress)
     gov = model.engine.governor
     gov.ramp = ramp
     if options.engine == "dynamic":
