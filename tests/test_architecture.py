@@ -18,7 +18,9 @@ ALLOWED = {
     "engine": {"physics", "config", "fem", "mbs", "shafts"},
     "system": {"fem", "physics", "config", "mbs", "shafts", "gears", "bearings", "engine"},
     "report": {"physics", "config"},
-    "cli": {"fem", "physics", "config", "mbs", "shafts", "gears", "bearings", "engine", "system", "report"},
+    "studies": {"fem", "physics", "config", "mbs", "shafts", "gears", "bearings", "engine", "system", "report"},
+    "cli": {"fem", "physics", "config", "mbs", "shafts", "gears", "bearings", "engine", "system", "report",
+            "studies"},
 }
 
 

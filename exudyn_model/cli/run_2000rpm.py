@@ -4,7 +4,8 @@ Runs the train three times (exudyn_model.system.steady_case): the baseline with 
 excitation (TVMS, mesh error, tooth contact with backlash, flexible bearings, dynamic engine
 torque behind the engine inertia and the flexible coupling), rigid supports (paper
 Fig. 15 a, 16 b) and the average engine torque (Fig. 15 b, 17); writes the
-results of each run (NPZ, CSV, metadata), Fig. 13-17 as PNG and
+results of each run (results.nc with units and provenance, metadata.json; signals.csv with --csv;
+`powertrain-report DIR` redraws the figures and the summary from them), Fig. 13-17 as PNG and
 summary.json + summary.md into DIR (default results/run_2000rpm).
 
 --engine multibody replaces the analytic engine torque by the multibody engine
@@ -31,6 +32,7 @@ from exudyn_model.report.analysis import summary
 from exudyn_model.report.figures import case_figures
 from exudyn_model.report.summary import case_markdown
 from exudyn_model.system.options import ModelOptions
+from exudyn_model.system.provenance import provenance
 from exudyn_model.system.steady_case import VARIANTS, check_variants, run_variants
 
 
@@ -53,11 +55,19 @@ def _backlash(text, train):
     return out[""] if "=" not in text else out
 
 
+def _overrides(a) -> dict:
+    """The train-file overrides of the command line (cli.common.load_train_arguments)."""
+    return {"engine.speed_rpm": a.speed_rpm} if a.speed_rpm is not None else {}
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     add_train_arguments(ap)
     ap.add_argument("--quiet", action="store_true", help="print errors only (no progress)")
     ap.add_argument("--out", default="results/run_2000rpm", help="output folder (default: %(default)s)")
+    ap.add_argument("--csv", action="store_true",
+                    help="also write each run's main signals as signals.csv (SI units in the header); results.nc "
+                         "holds every signal in any case")
     ap.add_argument("--shafts", choices=("rotor", "ffrf", "rigid"), default="rotor",
                     help="shaft model: rotor (the Craig-Bampton shafts as linear rotors in the non-rotating "
                          "frame, docs/rotor_body.md), ffrf (the same shafts as ObjectFFRFreducedOrder bodies, "
@@ -123,7 +133,8 @@ def main(argv=None) -> int:
         return fail(e)
     warn_implausible(train)
     try:
-        runs = run_variants(train, options, settings, names, out, say=say, progress=not a.quiet)
+        runs = run_variants(train, options, settings, names, out, say=say, progress=not a.quiet, csv=a.csv,
+                            provenance=provenance(a.config, _overrides(a)))
     except (ConfigError, ValueError, RuntimeError, OSError) as e:
         return fail(e)
     if not runs.completed:

@@ -44,6 +44,8 @@ from exudyn_model.config.params import load_train
 from exudyn_model.config.parts import flywheel_params
 from exudyn_model.mbs.solve import SolverSettings
 from exudyn_model.physics.engine_orders import fourier_eval
+from fem.cache import cache_key
+from fem.cache_lock import locked
 
 ENGINE_MODELS = ("analytic", "multibody")
 COUPLINGS = ("two-stage", "coupled")
@@ -172,9 +174,11 @@ def run_engine_alone(train=None, crankshaft: str = "rigid", settings: TwoStageSe
 
 
 def reduced_crankshaft(geometry, progress=None):
-    """The default cached Craig-Bampton crankshaft (crankshaft_reduction)."""
-
-    return reduce_crankshaft(geometry, CrankshaftReductionSettings(), progress=progress)
+    """The default cached Craig-Bampton crankshaft (crankshaft_reduction); one process reduces it, the
+    others wait and load it (fem.cache_lock)."""
+    settings = CrankshaftReductionSettings()
+    with locked("crankshaft", cache_key(geometry, settings)[:32]):
+        return reduce_crankshaft(geometry, settings, progress=progress)
 
 
 def series_from_results(results, n_orders: int, crankshaft: str = "rigid", drive: str = "prescribed"):

@@ -14,6 +14,8 @@ from typing import Callable
 from exudyn_model.config.params import TrainParams
 from exudyn_model.shafts.ffrf import ffrf_precompute
 from exudyn_model.shafts.rotor import rotor_precompute
+from fem.cache import cache_key
+from fem.cache_lock import locked
 from fem.pipeline import ReducedShaft, ReductionSettings, reduce_shaft
 
 
@@ -32,5 +34,7 @@ def reduce_train_shaft(train: TrainParams, name: str, *, with_ffrf: bool = True,
         extra["ffrf"] = ffrf_precompute
     if with_rotor:
         extra["rotor"] = partial(rotor_precompute, density=train.shaft(name).geometry.material.density)
-    return reduce_shaft(train.shaft(name).geometry, reduction_settings(train, **overrides), extra=extra,
-                        progress=progress)
+    geometry, settings = train.shaft(name).geometry, reduction_settings(train, **overrides)
+    # one process reduces a shaft, the others wait and load it (fem.cache_lock; studies run many at once)
+    with locked("shaft", cache_key(geometry, settings, sorted(extra))[:32]):
+        return reduce_shaft(geometry, settings, extra=extra, progress=progress)

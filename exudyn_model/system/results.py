@@ -1,10 +1,12 @@
-"""Results of a power-train run: signals, metadata, save/load, summary.
+"""Results of a power-train run: signals, metadata, save/load.
 
 :class:`TrainResults` holds the sampled signals (SI units) of one run and
 everything needed to reproduce it (config source, options, solver
-settings, versions). ``save(dir)`` writes ``results.npz`` (all signals),
-``signals.csv`` (the main ones) and ``metadata.json``; ``load(dir)`` reads
-them back. ``summary()`` gives the numbers of the paper's section 5.2
+settings, provenance: system.provenance). ``save(dir)`` writes ``results.nc`` (every signal with its
+unit and the provenance, system.run_file; the format studies use too), ``signals.csv`` (the main
+signals) only with ``csv=True``, and ``metadata.json`` last; ``load(dir)`` reads them back, and still
+reads the folders of earlier versions (``results.npz`` + ``metadata.json``).
+``report.analysis.summary`` gives the numbers of the paper's section 5.2
 (docs/system_model.md says how each is computed).
 """
 from __future__ import annotations
@@ -15,13 +17,15 @@ import json
 import os
 from pathlib import Path
 import signal
+import tempfile
 import threading
 
-import exudyn
 import numpy as np
 
 from exudyn_model.bearings.base import support_force
 from exudyn_model.config.files import write_atomic
+from exudyn_model.system import run_file
+from exudyn_model.system.provenance import basic_provenance, versions
 
 
 @dataclass
@@ -59,39 +63,64 @@ class TrainResults:
         return self.t >= t_start
 
     # -------------------------------------------------------------- files
-    def save(self, out_dir) -> Path:
-        """Write results.npz, signals.csv and metadata.json into `out_dir`. Every file goes to a
-        temporary name and is renamed into place, and metadata.json (which says whether the run
+    def save(self, out_dir, csv: bool = False) -> Path:
+        """Write results.nc (and signals.csv if `csv`) and metadata.json into `out_dir`. Every file goes
+        to a temporary name and is renamed into place, and metadata.json (which says whether the run
         completed, where it stopped and why) is removed first and written last: a folder without
-        metadata.json holds no consistent result, whatever was interrupted."""
+        metadata.json holds no consistent result, whatever was interrupted. Files of an earlier
+        format (results.npz) and a signals.csv not asked for are removed."""
         with signals_deferred():  # SIGINT / SIGTERM take effect after the folder is complete
-            return self._save(Path(out_dir))
+            return self._save(Path(out_dir), csv)
 
-    def _save(self, out: Path) -> Path:
+    def _save(self, out: Path, csv: bool) -> Path:
         out.mkdir(parents=True, exist_ok=True)
         (out / "metadata.json").unlink(missing_ok=True)
-        arrays = {"t": self.t, **{k.replace(":", "__"): v for k, v in self.signals.items()}}
-        write_atomic(out / "results.npz", lambda f: np.savez_compressed(f, **arrays))
-        main = [k for k in self.signals if k.startswith(("mesh:", "omega:", "bearing:", "engine:", "gear:", "coupling:"))
-                and self.signals[k].ndim == 1]
-        data = np.column_stack([self.t] + [self.signals[k] for k in main])
-        header = ",".join(["t_s"] + [f"{k}_{signal_unit(k)}" for k in main])
-        write_atomic(out / "signals.csv", lambda f: np.savetxt(f, data, delimiter=",", header=header, comments=""))
+        (out / "results.npz").unlink(missing_ok=True)
+        if not csv:
+            (out / "signals.csv").unlink(missing_ok=True)
         meta = dict(self.meta, status=self.status, completed=self.completed, stopped_at=self.stopped_at,
                     message=self.message)
-        text = json.dumps(meta, indent=2, default=_jsonable)
+        meta.setdefault("provenance", basic_provenance())
+        ds = run_file.to_dataset(self.t, self.signals, meta, {k: signal_unit(k) for k in self.signals})
+        write_file_atomic(out / "results.nc", lambda path: run_file.write(path, ds))
+        if csv:
+            main = [k for k in self.signals if k.startswith(("mesh:", "omega:", "bearing:", "engine:", "gear:",
+                                                             "coupling:")) and self.signals[k].ndim == 1]
+            data = np.column_stack([self.t] + [self.signals[k] for k in main])
+            header = ",".join(["t_s"] + [f"{k}_{signal_unit(k)}" for k in main])
+            write_atomic(out / "signals.csv",
+                         lambda f: np.savetxt(f, data, delimiter=",", header=header, comments=""))
+        text = json.dumps(meta, indent=2, default=run_file.jsonable)
         write_atomic(out / "metadata.json", lambda f: f.write(text.encode()))
         return out
 
     @classmethod
     def load(cls, out_dir) -> "TrainResults":
+        """The run saved in `out_dir` (results.nc, or results.npz of the earlier format, + metadata.json)."""
         out = Path(out_dir)
-        with np.load(out / "results.npz") as z:
-            t = z["t"]
-            signals = {k.replace("__", ":"): z[k] for k in z.files if k != "t"}
         meta = json.loads((out / "metadata.json").read_text())
+        if (out / "results.nc").exists():
+            t, signals, _ = run_file.read(out / "results.nc")
+        else:  # the format before results.nc: every signal in results.npz (":" written as "__")
+            with np.load(out / "results.npz") as z:
+                t = z["t"]
+                signals = {k.replace("__", ":"): z[k] for k in z.files if k != "t"}
         meta.pop("status", None)  # derived from completed and message
         return cls(t, signals, meta, meta.pop("completed", True), meta.pop("stopped_at", 0.0), meta.pop("message", ""))
+
+
+def write_file_atomic(path: Path, write) -> Path:
+    """Call write(temporary path) in path's folder, then rename it to `path` (for writers that want a
+    path, not a file object: netCDF); the temporary file is removed if the write fails."""
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    os.close(fd)
+    try:
+        write(tmp)
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+    return path
 
 
 _UNITS = {"force": "N", "force_coast": "N", "deflection": "m", "deflection_coast": "m", "torque": "Nm",
@@ -120,29 +149,6 @@ def signals_deferred():
             signal.signal(s, h)
         for s in caught[:1]:
             os.kill(os.getpid(), s)
-
-
-def _jsonable(o):
-    if isinstance(o, np.ndarray):
-        return o.tolist()
-    if isinstance(o, (np.floating, np.integer)):
-        return o.item()
-    return str(o)
-
-
-def _versions() -> dict:
-    import platform
-
-    import numpy
-    import scipy
-
-    v = {"python": platform.python_version(), "numpy": numpy.__version__, "scipy": scipy.__version__}
-    try:
-
-        v["exudyn"] = exudyn.__version__
-    except ImportError:  # pragma: no cover
-        pass
-    return v
 
 
 def _resample(t_ref, data):
@@ -193,7 +199,7 @@ def collect_results(model, settings, wall: float, completed: bool, stopped_at: f
         "title": model.train.title,
         "options": asdict(model.options),
         "solver": asdict(settings),
-        "versions": _versions(),
+        "versions": versions(),
         "wall_time_s": wall,
         "steps": n_steps,
         "steps_per_s": n_steps / wall if wall > 0 else float("nan"),

@@ -73,8 +73,11 @@ def prepare_out(out) -> Path:
 
 
 def run_variants(train: TrainParams, options: ModelOptions, settings: SolverSettings, names, out,
-                 say: Callable[[str], None] = print, progress: bool = True) -> CaseRuns:
-    """Run the variants `names` of the case (module docstring) into folder `out` (prepare_out)."""
+                 say: Callable[[str], None] = print, progress: bool = True, csv: bool = False,
+                 provenance: dict | None = None) -> CaseRuns:
+    """Run the variants `names` of the case (module docstring) into folder `out` (prepare_out);
+    csv: also write each run's signals.csv; provenance: system.provenance.provenance of the train file
+    (stored with each run; default: the versions, command line and machine only)."""
     names = check_variants(names)
     out = prepare_out(out)
     runs = CaseRuns()
@@ -94,7 +97,9 @@ def run_variants(train: TrainParams, options: ModelOptions, settings: SolverSett
         r = run(model, settings, progress=progress)
         r.meta["engine"] = describe(model)
         r.meta["variant"] = name
-        r.save(out / name)
+        if provenance is not None:
+            r.meta["provenance"] = provenance
+        r.save(out / name, csv=csv)
         runs.results[name] = r
         if not r.completed:
             runs.stopped = name  # the caller reports it

@@ -1,6 +1,8 @@
 """cases/run_2000rpm.py end to end (rigid shafts and the default rotor shafts, a
 short run): every figure, the summary and the saved results are written and read back."""
+import hashlib
 import json
+import tomllib
 
 import numpy as np
 import pytest
@@ -10,7 +12,7 @@ from exudyn_model.system.results import TrainResults
 
 @pytest.mark.parametrize("shafts", ["rigid", None])  # None: the default (rotor)
 def test_main_case_writes_figures_summary_and_results(tmp_path, load_case, shafts):
-    args = (["--shafts", shafts] if shafts else []) + ["--t-end", "0.03", "--out", str(tmp_path)]
+    args = (["--shafts", shafts] if shafts else []) + ["--t-end", "0.03", "--out", str(tmp_path), "--csv"]
     assert load_case("run_2000rpm").main(args) == 0
     for name in ("fig13_mesh_force", "fig14_gear_centres", "fig15a_output_speed_bearings",
                  "fig15b_output_speed_engine", "fig16_support_forces", "fig17_support_force_y"):
@@ -47,6 +49,11 @@ def test_speed_and_quiet_options(tmp_path, capsys, load_case):
     assert io.out == "" and io.err == ""
     r = TrainResults.load(tmp_path / "baseline")
     assert r.meta["operating_point"]["engine_speed_rad_s"] == pytest.approx(1400 * np.pi / 30, rel=1e-9)
+    prov = r.meta["provenance"]  # the resolved TOML carries the override and reproduces the run's train
+    assert tomllib.loads(prov["resolved_toml"])["engine"]["speed_rpm"] == 1400
+    assert prov["config_hash"] == hashlib.sha256(prov["resolved_toml"].encode()).hexdigest()
+    assert prov["overrides"] == {"engine.speed_rpm": 1400.0} and prov["exudyn_version"]
+    assert sorted(p.name for p in (tmp_path / "baseline").iterdir()) == ["metadata.json", "results.nc"]
     # 20 ms from the static preload: within 3 % (the governor's time constant is 50 ms; measured 1.2 %),
     # the default 2000 r/min would be 43 % off
     assert abs(r["omega:G33"][r.window()].mean()) == pytest.approx(1400 * np.pi / 30, rel=0.03)

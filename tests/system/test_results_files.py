@@ -15,8 +15,8 @@ def _results():
 
 def test_save_round_trip_with_units_in_the_csv_header(tmp_path):
     r = _results()
-    r.save(tmp_path)
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["metadata.json", "results.npz", "signals.csv"]
+    r.save(tmp_path, csv=True)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["metadata.json", "results.nc", "signals.csv"]
     header = (tmp_path / "signals.csv").read_text().splitlines()[0]
     assert header == "t_s,mesh:pair1:force_N,omega:G33_rad_per_s,bearing:B1:Fx_N"
     back = TrainResults.load(tmp_path)
@@ -24,22 +24,57 @@ def test_save_round_trip_with_units_in_the_csv_header(tmp_path):
     np.testing.assert_array_equal(back["mesh:pair1:force"], r["mesh:pair1:force"])
 
 
+def test_results_nc_holds_units_and_provenance_and_reloads_bit_identical(tmp_path):
+    """Without --csv only results.nc + metadata.json; every signal with its unit, the provenance as global
+    attributes; float64 values reload bit for bit; a stale signals.csv / results.npz is removed."""
+    import xarray as xr
+
+    (tmp_path / "signals.csv").write_text("old")
+    (tmp_path / "results.npz").write_text("old")
+    r = _results()
+    r.signals["mesh:pair1:force"] = np.random.default_rng(1).normal(size=11) * 1e3  # no round numbers
+    r.save(tmp_path)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["metadata.json", "results.nc"]
+    with xr.open_dataset(tmp_path / "results.nc", engine="h5netcdf") as ds:
+        assert ds["mesh:pair1:force"].attrs["units"] == "N" and ds["omega:G33"].attrs["units"] == "rad_per_s"
+        assert ds["t"].attrs["units"] == "s"
+        assert ds.attrs["status"] == "interrupted" and ds.attrs["exudyn_version"] and ds.attrs["python_version"]
+        assert ds.attrs["command_line"] and "load_average" in ds.attrs
+    back = TrainResults.load(tmp_path)
+    assert back["mesh:pair1:force"].tobytes() == r["mesh:pair1:force"].tobytes()
+    assert back.meta["note"] == "test" and back.meta["provenance"]["versions"]["exudyn"]
+
+
+def test_folders_of_the_earlier_npz_format_still_load(tmp_path):
+    """results.npz (":" written as "__") + metadata.json, as written before results.nc."""
+    import json
+
+    t = np.linspace(0.0, 1e-3, 11)
+    np.savez_compressed(tmp_path / "results.npz", t=t, mesh__pair1__force=np.full(11, 2.0))
+    (tmp_path / "metadata.json").write_text(json.dumps({"note": "old", "status": "complete", "completed": True,
+                                                        "stopped_at": 1e-3, "message": ""}))
+    back = TrainResults.load(tmp_path)
+    assert back.completed and back.meta == {"note": "old"}
+    np.testing.assert_array_equal(back["mesh:pair1:force"], np.full(11, 2.0))
+
+
 def test_a_save_that_fails_leaves_no_metadata_and_no_partial_file(tmp_path, monkeypatch):
     """A folder that held a complete run, saved over by a run whose save fails midway: the old
     metadata.json (the folder's claim of a result) is gone, no temporary file is left, and the
     old results.npz is untouched (the new one never replaced it)."""
     _results().save(tmp_path)
-    old = (tmp_path / "results.npz").read_bytes()
+    old = (tmp_path / "results.nc").read_bytes()
 
-    def broken(f, **arrays):
-        f.write(b"partial")
+    def broken(path, ds):
+        with open(path, "wb") as f:
+            f.write(b"partial")
         raise OSError("disk full")
 
-    monkeypatch.setattr(res.np, "savez_compressed", broken)
+    monkeypatch.setattr(res.run_file, "write", broken)
     with pytest.raises(OSError):
         _results().save(tmp_path)
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["results.npz", "signals.csv"]
-    assert (tmp_path / "results.npz").read_bytes() == old
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["results.nc"]
+    assert (tmp_path / "results.nc").read_bytes() == old
 
 
 def test_case_folder_is_checked_and_cleared_before_any_work(tmp_path, load_case, capsys):
@@ -75,12 +110,12 @@ SLOW_SAVE = """
 import os, sys, time
 import numpy as np
 from exudyn_model.system import results as res
-real = res.np.savez_compressed
-def slow(f, **arrays):
+real = res.run_file.write
+def slow(path, ds):
     print("saving", flush=True)
     time.sleep(1.5)
-    real(f, **arrays)
-res.np.savez_compressed = slow
+    real(path, ds)
+res.run_file.write = slow
 t = np.linspace(0.0, 1e-3, 11)
 res.TrainResults(t, {"mesh:pair1:force": np.ones(11)}, {}, completed=False, stopped_at=1e-3).save(sys.argv[1])
 print("after save", flush=True)
@@ -102,6 +137,6 @@ def test_a_signal_during_the_save_takes_effect_after_it(tmp_path, sig):
     p.send_signal(getattr(signal, sig))
     out, err = p.communicate(timeout=60)
     assert p.returncode != 0 and "after save" not in out
-    assert sorted(f.name for f in tmp_path.iterdir()) == ["metadata.json", "results.npz", "signals.csv"]
+    assert sorted(f.name for f in tmp_path.iterdir()) == ["metadata.json", "results.nc"]
     back = TrainResults.load(tmp_path)
     assert not back.completed and back.stopped_at == 1e-3

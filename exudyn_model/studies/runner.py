@@ -1,0 +1,154 @@
+"""The study runner: many runs (RunSpec) through a process pool or a Dask cluster into one store.
+
+``run_study(specs, out)``:
+
+1. resolves every spec and its key (studies.spec; a spec that does not resolve, e.g. a bad override,
+   is recorded with its error and the rest go on); runs with the same key are made once;
+2. skips the finished runs (``out/runs/<key>/record.nc`` with status "complete"): a rerun after a
+   crash, a lost worker or an error completes only the missing runs;
+3. warms the shaft-reduction cache once in this process (studies.warm), so the workers load the
+   reduced shafts instead of repeating a 20-90 s reduction each (the cache is also guarded by a file
+   lock, fem.cache_lock, for processes that were not warmed);
+4. submits one task per missing run (studies.task.run_one: every task builds its own Exudyn system)
+   to the executor (studies.executors.make_executor, or the one given), and records each as it
+   finishes; the store ``out/study.nc`` (studies.store) is rewritten atomically as runs finish (at
+   most every ``STORE_INTERVAL_S``) and at the end, also when the loop is interrupted.
+
+Results are bit-identical whichever executor runs them (tests/studies/test_runner.py).
+"""
+from __future__ import annotations
+
+from contextlib import nullcontext
+from dataclasses import dataclass
+from pathlib import Path
+import time
+import traceback
+from typing import Any, Callable, Iterable
+
+from exudyn_model.studies.executors import completed, make_executor
+from exudyn_model.studies.spec import RunSpec
+from exudyn_model.studies.store import RUNS, build_dataset, open_store, read_record, write_store
+from exudyn_model.studies.task import run_one
+from exudyn_model.studies.warm import warm_reductions
+from exudyn_model.system.provenance import basic_provenance
+from exudyn_model.system.results import TrainResults
+
+STORE_INTERVAL_S = 5.0  # the store is rewritten at most this often while runs finish (and at the end)
+
+
+@dataclass
+class Study:
+    """A study folder: out; dataset: the store (xarray Dataset over ``run``); executed: the keys run by
+    the call that returned it (empty for Study.open)."""
+
+    out: Path
+    dataset: Any
+    executed: tuple = ()
+
+    @classmethod
+    def open(cls, out) -> "Study":
+        """Reopen the study in folder `out` (its study.nc) without running anything."""
+        return cls(Path(out), open_store(out))
+
+    def key(self, key_or_index) -> str:
+        if isinstance(key_or_index, str):
+            return key_or_index
+        return str(self.dataset["key"].values[int(key_or_index)])
+
+    def load(self, key_or_index) -> TrainResults:
+        """The TrainResults of a run, by key or by index along ``run``."""
+        return TrainResults.load(self.out / RUNS / self.key(key_or_index))
+
+    def by_labels(self, *labels: str):
+        """The store with `labels` (default: every label coordinate) as dimensions instead of ``run``
+        (e.g. speed_rpm x variant), for plotting; needs each label combination once."""
+        ds = self.dataset
+        names = list(labels) or [c for c in ds.coords if c not in ("run", "key") and ds[c].dims == ("run",)]
+        return ds.set_index(run=names).unstack("run")
+
+
+def _error_record(spec: RunSpec, key: str, message: str) -> dict:
+    return {"key": key, "status": "error", "error": message, "wall_s": 0.0, "summary": {}, "features": {},
+            "labels": dict(spec.labels)}
+
+
+def _describe(spec: RunSpec) -> str:
+    return ", ".join(f"{k}={v}" for k, v in spec.labels.items()) or "run"
+
+
+def run_study(specs: Iterable[RunSpec], out, *, workers: int | None = None, scheduler=None, executor=None,
+              reduce: Callable | None = None, say: Callable[[str], None] = print, progress: bool = True,
+              rerun_failed: bool = True) -> Study:
+    """Run `specs` into folder `out` (module docstring) and return the Study. workers / scheduler:
+    studies.executors.make_executor; executor: any concurrent.futures.Executor-compatible one instead
+    (left open); reduce(results) -> dict: per-run features (a module-level function, run in the
+    worker); say: where the sparse progress lines go (one per finished run if `progress`);
+    rerun_failed: run again the runs whose solver stopped (status "failed"; errors are always retried)."""
+    specs = list(specs)
+    for s in specs:
+        if not isinstance(s, RunSpec):
+            raise ValueError(f"run_study takes RunSpec items, got {type(s).__name__}")
+    if reduce is not None and not callable(reduce):
+        raise ValueError(f"reduce must be a module-level function, got {reduce!r}")
+    out = Path(out)
+    (out / RUNS).mkdir(parents=True, exist_ok=True)
+    attrs = {"title": "powertrain-mbd study", "n_runs": len(specs), **basic_provenance()}
+    keys, records = [], {}
+    for spec in specs:
+        try:
+            keys.append(spec.key())
+        except Exception as e:  # noqa: BLE001 -- a spec that does not resolve is recorded; the rest go on
+            keys.append("")
+            records[id(spec)] = _error_record(spec, "", traceback.format_exception_only(type(e), e)[-1].strip())
+    todo = {}
+    for spec, key in zip(specs, keys):
+        if not key or key in todo or key in records:
+            continue
+        rec = read_record(out / RUNS / key)
+        if rec is not None and (rec["status"] == "complete" or (rec["status"] == "failed" and not rerun_failed)):
+            records[key] = rec
+        else:
+            todo[key] = spec
+    say(f"study: {len(specs)} runs, {len(set(k for k in keys if k))} distinct, {len(todo)} to run, "
+        f"{len(records)} already done -> {out}")
+
+    def row(spec, key):
+        if not key:
+            return records[id(spec)]
+        return records.get(key) or {"key": key, "status": "pending", "error": "", "wall_s": 0.0, "summary": {},
+                                    "features": {}, "labels": dict(spec.labels)}
+
+    def store():
+        rows = [row(s, k) for s, k in zip(specs, keys)]
+        ds = build_dataset([dict(s.labels) for s in specs], rows, attrs)
+        write_store(out, ds)
+        return ds
+
+    executed = []
+    if todo:
+        warm_reductions(list(todo.values()), say=say)
+        with (nullcontext(executor) if executor is not None else make_executor(workers, scheduler)) as ex:
+            futures = {ex.submit(run_one, spec, str(out / RUNS / key), reduce): key for key, spec in todo.items()}
+            last = time.monotonic()
+            try:
+                for i, f in enumerate(completed(futures), 1):
+                    key = futures[f]
+                    try:
+                        rec = f.result()
+                    except Exception as e:  # noqa: BLE001 -- a lost worker, an unpicklable result, ...
+                        rec = _error_record(todo[key], key, f"{type(e).__name__}: {e}")
+                    records[key] = rec
+                    executed.append(key)
+                    if progress:
+                        say(f"[{i}/{len(todo)}] {_describe(todo[key])}: {rec['status']} in {rec['wall_s']:.1f} s"
+                            + (f" ({rec['error']})" if rec["error"] else ""))
+                    if time.monotonic() - last >= STORE_INTERVAL_S:
+                        store()
+                        last = time.monotonic()
+            finally:
+                store()  # also when interrupted: the runs finished so far, the rest "pending"
+    ds = store()
+    n_ok = int((ds["status"].values == "complete").sum())
+    say(f"study: {n_ok}/{len(specs)} runs complete; store {out / 'study.nc'}")
+    return Study(out, ds, tuple(executed))
+
