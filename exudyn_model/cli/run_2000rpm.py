@@ -19,18 +19,14 @@ recorded in each run's metadata.json ("engine").
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 
 from exudyn_model.cli.common import add_train_arguments, fail, load_train_arguments, warn_implausible
-from exudyn_model.config.files import write_text_atomic
 from exudyn_model.config.params import ConfigError
 from exudyn_model.config.parts import check_crankshaft_matches_engine
 from exudyn_model.config.run_limits import check_option, check_out_dir, check_train_run, output_step
 from exudyn_model.mbs.solve import SolverSettings
-from exudyn_model.report.analysis import summary
-from exudyn_model.report.figures import case_figures
-from exudyn_model.report.summary import case_markdown
+from exudyn_model.report.case_report import write_case_report
 from exudyn_model.system.options import ModelOptions
 from exudyn_model.system.provenance import provenance
 from exudyn_model.system.steady_case import VARIANTS, check_variants, run_variants
@@ -141,12 +137,9 @@ def main(argv=None) -> int:
         print(f"[{runs.stopped}] stopped: {runs.results[runs.stopped].message} (saved to {out / runs.stopped})",
               file=sys.stderr)
         return 1
-    summaries = {name: summary(r) | {"engine": r.meta["engine"]} for name, r in runs.results.items()}
-    figs = case_figures(runs.results, out)
-    write_text_atomic(out / "summary.json", json.dumps(summaries, indent=2))
-    write_text_atomic(out / "summary.md", case_markdown(summaries))
+    files = write_case_report(runs.results, out)  # the same writer as powertrain-report (cli.report)
     say(f"done in {runs.wall_s:.1f} s; results in {out}/")
-    for f in figs + [out / "summary.json", out / "summary.md"]:
+    for f in files:
         say(f"  {f}")
     return 0
 

@@ -78,12 +78,13 @@ def _describe(spec: RunSpec) -> str:
 
 def run_study(specs: Iterable[RunSpec], out, *, workers: int | None = None, scheduler=None, executor=None,
               reduce: Callable | None = None, say: Callable[[str], None] = print, progress: bool = True,
-              rerun_failed: bool = True) -> Study:
+              rerun_failed: bool = True, attrs: dict | None = None) -> Study:
     """Run `specs` into folder `out` (module docstring) and return the Study. workers / scheduler:
     studies.executors.make_executor; executor: any concurrent.futures.Executor-compatible one instead
     (left open); reduce(results) -> dict: per-run features (a module-level function, run in the
     worker); say: where the sparse progress lines go (one per finished run if `progress`);
-    rerun_failed: run again the runs whose solver stopped (status "failed"; errors are always retried)."""
+    rerun_failed: run again the runs whose solver stopped (status "failed"; errors are always retried);
+    attrs: extra global attributes of the store (e.g. {"study": "ablation"})."""
     specs = list(specs)
     for s in specs:
         if not isinstance(s, RunSpec):
@@ -92,7 +93,7 @@ def run_study(specs: Iterable[RunSpec], out, *, workers: int | None = None, sche
         raise ValueError(f"reduce must be a module-level function, got {reduce!r}")
     out = Path(out)
     (out / RUNS).mkdir(parents=True, exist_ok=True)
-    attrs = {"title": "powertrain-mbd study", "n_runs": len(specs), **basic_provenance()}
+    attrs = {"title": "powertrain-mbd study", "n_runs": len(specs), **basic_provenance(), **(attrs or {})}
     keys, records = [], {}
     for spec in specs:
         try:

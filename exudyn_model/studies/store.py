@@ -130,6 +130,25 @@ def build_dataset(labels: list[dict], records: list[dict], attrs: dict):
     return ds
 
 
+def study_markdown(ds) -> str:
+    """study.md: one line per run, its labels, status, wall time and mesh-force RMS values."""
+    labels = [c for c in ds.coords if c not in ("run", "key") and ds[c].dims == ("run",)]
+    rms = sorted(k for k in ds.data_vars if k.startswith("mesh.") and k.endswith(".rms_N"))
+    head = labels + ["key", "status", "wall s"] + [k.split(".")[1] + " RMS kN" for k in rms]
+    lines = [f"# {ds.attrs.get('title', 'study')}", "", f"{ds.sizes['run']} runs; {ds.attrs.get('command_line', '')}",
+             "", "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for i in range(ds.sizes["run"]):
+        cells = [str(ds[c].values[i]) for c in labels] + [str(ds["key"].values[i]), str(ds["status"].values[i]),
+                                                          f"{float(ds['wall_s'].values[i]):.1f}"]
+        cells += [f"{float(ds[k].values[i]) / 1e3:.3f}" for k in rms]
+        lines.append("| " + " | ".join(cells) + " |")
+    errors = [(str(ds["key"].values[i]), str(ds["error"].values[i])) for i in range(ds.sizes["run"])
+              if ds["error"].values[i]]
+    if errors:
+        lines += ["", "Errors:", ""] + [f"- {k or '(unresolved spec)'}: {e}" for k, e in errors]
+    return "\n".join(lines) + "\n"
+
+
 def write_store(out, ds) -> Path:
     """Write the store atomically to out/study.nc."""
     encoding = {k: dict(COMPRESSION) for k, v in ds.data_vars.items() if v.dtype != object}

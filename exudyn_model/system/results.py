@@ -84,15 +84,19 @@ class TrainResults:
         ds = run_file.to_dataset(self.t, self.signals, meta, {k: signal_unit(k) for k in self.signals})
         write_file_atomic(out / "results.nc", lambda path: run_file.write(path, ds))
         if csv:
-            main = [k for k in self.signals if k.startswith(("mesh:", "omega:", "bearing:", "engine:", "gear:",
-                                                             "coupling:")) and self.signals[k].ndim == 1]
-            data = np.column_stack([self.t] + [self.signals[k] for k in main])
-            header = ",".join(["t_s"] + [f"{k}_{signal_unit(k)}" for k in main])
-            write_atomic(out / "signals.csv",
-                         lambda f: np.savetxt(f, data, delimiter=",", header=header, comments=""))
+            self.write_csv(out / "signals.csv")
         text = json.dumps(meta, indent=2, default=run_file.jsonable)
         write_atomic(out / "metadata.json", lambda f: f.write(text.encode()))
         return out
+
+    def write_csv(self, path) -> Path:
+        """The main signals (mesh, speeds, bearings, engine, gears, coupling) as CSV, the SI unit of each
+        column in its header name (``mesh:pair1:force_N``), written atomically."""
+        main = [k for k in self.signals if k.startswith(("mesh:", "omega:", "bearing:", "engine:", "gear:",
+                                                         "coupling:")) and self.signals[k].ndim == 1]
+        data = np.column_stack([self.t] + [self.signals[k] for k in main])
+        header = ",".join(["t_s"] + [f"{k}_{signal_unit(k)}" for k in main])
+        return write_atomic(Path(path), lambda f: np.savetxt(f, data, delimiter=",", header=header, comments=""))
 
     @classmethod
     def load(cls, out_dir) -> "TrainResults":
