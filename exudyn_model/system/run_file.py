@@ -13,9 +13,9 @@ and for every run of a study (exudyn_model.studies: ``<study>/runs/<key>/results
   dict as metadata.json), from which ``read`` restores ``TrainResults.meta``.
 
 Why netCDF-4/h5netcdf and not netCDF-3 (scipy) or Zarr: docs/studies.md, "The result format"
-(measured: the file is ~4x smaller than the uncompressed netCDF-3 one at a similar write time, and
-one file per run instead of one folder of chunk files per variable). Values are stored as float64:
-they reload bit-identical.
+(measured on a 0.5 s run: 7.6 MB against 11.2 MB of netCDF-3 and 44 MB of the earlier npz + CSV, for
+~0.6 s CPU per write; one file per run instead of a folder of chunk files per variable). Values are
+stored as float64: they reload bit-identical.
 """
 from __future__ import annotations
 
@@ -24,7 +24,7 @@ import json
 import numpy as np
 
 ENGINE = "h5netcdf"
-COMPRESSION = {"zlib": True, "complevel": 4, "shuffle": True}  # measured in docs/studies.md
+COMPRESSION = {"zlib": True, "complevel": 1, "shuffle": True}  # level 1: as small as 4 and 9, faster (docs/studies.md)
 # provenance keys copied from meta["provenance"] into the global attributes (ncdump shows them)
 PROVENANCE_ATTRS = ("config_hash", "resolved_toml", "package_version", "exudyn_version", "python_version",
                     "command_line", "load_average", "created_utc", "host")
