@@ -4,7 +4,7 @@
 
 1. resolves every spec and its key (studies.spec; a spec that does not resolve, e.g. a bad override,
    is recorded with its error and the rest go on); runs with the same key are made once;
-2. skips the finished runs (``out/runs/<key>/record.nc`` with status "complete"): a rerun after a
+2. skips the finished runs (``out/runs/<key>/record.json`` with status "complete"): a rerun after a
    crash, a lost worker or an error completes only the missing runs;
 3. warms the shaft-reduction cache once in this process (studies.warm), so the workers load the
    reduced shafts instead of repeating a 20-90 s reduction each (the cache is also guarded by a file
@@ -146,8 +146,9 @@ def run_study(specs: Iterable[RunSpec], out, *, workers: int | None = None, sche
                     if time.monotonic() - last >= STORE_INTERVAL_S:
                         store()
                         last = time.monotonic()
-            finally:
-                store()  # also when interrupted: the runs finished so far, the rest "pending"
+            except BaseException:
+                store()  # interrupted: the runs finished so far, the rest "pending"
+                raise
     ds = store()
     n_ok = int((ds["status"].values == "complete").sum())
     say(f"study: {n_ok}/{len(specs)} runs complete; store {out / 'study.nc'}")

@@ -9,7 +9,7 @@
 * ``units`` on each variable (from the name's unit suffix, or the feature's own attribute), and the
   provenance as global attributes (package, Exudyn and Python versions, command line, load, time).
 
-Each run's row is also kept in its folder as ``record.nc`` (written by the worker, last), so a rerun
+Each run's row is also kept in its folder as ``record.json`` (written by the worker, last), so a rerun
 rebuilds the store from the finished runs without opening their results. Every file is written to a
 temporary name and renamed into place: a reader or a crash sees the old store or the new one.
 """
@@ -25,7 +25,7 @@ from exudyn_model.system.run_file import COMPRESSION, ENGINE, jsonable
 
 STORE = "study.nc"
 RUNS = "runs"
-RECORD = "record.nc"
+RECORD = "record.json"
 # unit of a summary number from the end of its name (report.analysis.summary)
 SUFFIX_UNITS = (("_per_s", "1/s"), ("_N", "N"), ("_rpm", "r/min"), ("_Hz", "Hz"), ("_percent", "%"),
                 ("_deg", "deg"), ("_um", "um"), ("_s", "s"), ("_m", "m"), ("_Nm", "N m"))
@@ -59,19 +59,17 @@ def _as_variable(xr, name, value):
 
 
 def write_record(run_dir, record: dict) -> Path:
-    """record.nc of a finished run: its summary numbers and features, status, error, key, labels."""
+    """record.json of a finished run: its summary numbers and features (each feature as
+    xarray.DataArray.to_dict: dims, data, coords, attrs), status, error, key, labels. JSON, not netCDF:
+    a record is ~100 small numbers, and h5netcdf spends ~10 ms on each variable it creates."""
     xr = _xr()
-    data = {k: xr.DataArray(v) for k, v in record["summary"].items()}
+    features = {}
     for k, v in record["features"].items():
-        if k in data:
+        if k in record["summary"]:
             raise ValueError(f"reduce feature {k!r} has the name of a summary number; rename it")
-        data[k] = _as_variable(xr, k, v)
-    ds = xr.Dataset(data)
-    ds.attrs.update(key=record["key"], status=record["status"], error=record["error"],
-                    wall_s=float(record["wall_s"]), labels_json=json.dumps(record["labels"], default=jsonable),
-                    features_json=json.dumps(sorted(record["features"])))
-    path = Path(run_dir) / RECORD
-    return write_file_atomic(path, lambda p: ds.to_netcdf(p, engine=ENGINE))
+        features[k] = _as_variable(xr, k, v).to_dict(data="list")
+    text = json.dumps(dict(record, features=features), default=jsonable)
+    return write_file_atomic(Path(run_dir) / RECORD, lambda p: Path(p).write_text(text))
 
 
 def read_record(run_dir) -> dict | None:
@@ -81,16 +79,11 @@ def read_record(run_dir) -> dict | None:
         return None
     xr = _xr()
     try:
-        with xr.open_dataset(path, engine=ENGINE) as ds:
-            ds = ds.load()
-    except Exception:  # noqa: BLE001 -- a damaged record: the run is made again
+        rec = json.loads(path.read_text())
+        rec["features"] = {k: xr.DataArray.from_dict(v) for k, v in rec["features"].items()}
+    except (ValueError, KeyError, TypeError, OSError):  # a damaged record: the run is made again
         return None
-    features = json.loads(ds.attrs.get("features_json", "[]"))
-    feats = {k: ds[k] for k in features}
-    summ = {k: ds[k].item() for k in ds.data_vars if k not in features}
-    return {"key": ds.attrs["key"], "status": ds.attrs["status"], "error": ds.attrs["error"],
-            "wall_s": float(ds.attrs["wall_s"]), "summary": summ, "features": feats,
-            "labels": json.loads(ds.attrs["labels_json"])}
+    return rec
 
 
 def build_dataset(labels: list[dict], records: list[dict], attrs: dict):

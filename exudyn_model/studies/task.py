@@ -2,7 +2,7 @@
 
 ``run_one(spec, run_dir, reduce)`` is a module-level function (picklable for a process pool or a
 Dask cluster); it builds its own Exudyn system. It writes ``run_dir/results.nc`` + ``metadata.json``
-(system.results.TrainResults.save) and then, last, ``run_dir/record.nc`` (studies.store.write_record):
+(system.results.TrainResults.save) and then, last, ``run_dir/record.json`` (studies.store.write_record):
 the run's row of the study store. A folder with a record whose status is "complete" is a finished
 run. An exception inside the run is caught and returned as the record of status "error" with its
 message (no record file: the run is tried again on the next call).

@@ -2,6 +2,8 @@
 Dask LocalCluster are bit-identical; a rerun completes only the missing runs; the store is never half
 written. Reference: the same runs built and solved one by one here (system.build + system.simulate),
 without the runner."""
+import os
+
 import numpy as np
 import pytest
 import study_tasks
@@ -44,10 +46,23 @@ def _assert_identical(study, reference):
         assert ds["mesh.pair1.rms_N"].values[i] == rms  # the summary number, same window
 
 
-def test_process_pool_is_bit_identical_to_one_by_one(tmp_path, reference):
-    study = run_study(_specs(), tmp_path, workers=2, reduce=study_tasks.mesh_spectrum, say=lambda m: None)
+def test_process_pool_resumes_after_a_killed_worker_bit_identical_to_one_by_one(tmp_path, reference, monkeypatch):
+    """A worker process that dies (os._exit) in the 1400 r/min run: its run (and any the broken pool
+    could not finish) is recorded as an error, the others complete; the rerun runs exactly the missing
+    ones, and every run is bit-identical to the one-by-one reference."""
+    flag = tmp_path / "kill"
+    flag.write_text("on")
+    monkeypatch.setenv("STUDY_FAIL_FLAG", str(flag))  # the spawned workers inherit it
+    out = tmp_path / "study"
+    first = run_study(_specs(), out, workers=2, reduce=study_tasks.kill_worker_at_1400, say=lambda m: None)
+    status = list(first.dataset["status"].values)
+    assert status[0] == "error" and "BrokenProcessPool" in first.dataset["error"].values[0]
+    missing = {str(k) for k, s in zip(first.dataset["key"].values, status) if s != "complete"}
+    flag.unlink()
+    study = run_study(_specs(), out, workers=2, reduce=study_tasks.kill_worker_at_1400, say=lambda m: None)
+    assert set(study.executed) == missing
     _assert_identical(study, reference)
-    again = Study.open(tmp_path)  # reopened from study.nc alone
+    again = Study.open(out)  # reopened from study.nc alone
     assert list(again.dataset["key"].values) == list(study.dataset["key"].values)
     assert again.dataset["mesh.pair1.rms_N"].attrs["units"] == "N"
     assert again.dataset["pair1_spectrum_N"].dims == ("run", "frequency_Hz")
@@ -59,6 +74,8 @@ def test_dask_local_cluster_is_bit_identical_to_one_by_one(tmp_path, reference):
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cl, \
             distributed.Client(cl) as client:
         client.run(_add_path)  # the workers find this test's study_tasks module
+        # the workers use the test run's reduction cache (tests/conftest.py), not the user's
+        assert set(client.run(os.environ.get, "POWERTRAIN_CACHE").values()) == {os.environ["POWERTRAIN_CACHE"]}
         study = run_study(_specs(), tmp_path, scheduler=client, reduce=study_tasks.mesh_spectrum, say=lambda m: None)
     _assert_identical(study, reference)
 
@@ -85,31 +102,14 @@ def test_rerun_completes_only_the_failed_run(tmp_path, monkeypatch):
     assert "planned failure at 1400 r/min" in ds["error"].values[0]
     assert np.isnan(ds["pair1_rms_N"].values[0]) and np.all(np.isfinite(ds["pair1_rms_N"].values[1:]))
     assert len(first.executed) == 3
-    done = {k: (out / "runs" / k / "record.nc").stat().st_mtime_ns for k in ds["key"].values[1:]}
+    done = {k: (out / "runs" / k / "record.json").stat().st_mtime_ns for k in ds["key"].values[1:]}
     flag.unlink()
     second = run_study(_specs(), out, workers=1, reduce=study_tasks.fail_at_1400, say=lines.append)
     assert second.executed == (str(ds["key"].values[0]),)
     assert list(second.dataset["status"].values) == ["complete"] * 3
-    assert {k: (out / "runs" / k / "record.nc").stat().st_mtime_ns for k in done} == done  # not rewritten
+    assert {k: (out / "runs" / k / "record.json").stat().st_mtime_ns for k in done} == done  # not rewritten
     third = run_study(_specs(), out, workers=1, reduce=study_tasks.fail_at_1400, say=lines.append)
     assert third.executed == ()
-
-
-def test_a_killed_worker_is_recorded_and_the_rerun_completes(tmp_path, monkeypatch):
-    """A worker process that dies (os._exit) in the 1400 r/min run: its run (and any the broken pool
-    could not finish) is recorded as an error; the rerun completes exactly the missing ones."""
-    flag = tmp_path / "kill"
-    flag.write_text("on")
-    monkeypatch.setenv("STUDY_FAIL_FLAG", str(flag))
-    out = tmp_path / "study"
-    first = run_study(_specs(), out, workers=2, reduce=study_tasks.kill_worker_at_1400, say=lambda m: None)
-    status = list(first.dataset["status"].values)
-    assert status[0] == "error" and "BrokenProcessPool" in first.dataset["error"].values[0]
-    missing = {str(k) for k, s in zip(first.dataset["key"].values, status) if s != "complete"}
-    flag.unlink()
-    second = run_study(_specs(), out, workers=2, reduce=study_tasks.kill_worker_at_1400, say=lambda m: None)
-    assert set(second.executed) == missing
-    assert list(second.dataset["status"].values) == ["complete"] * 3
 
 
 def test_a_spec_that_does_not_resolve_is_recorded_and_the_rest_go_on(tmp_path):
