@@ -25,7 +25,7 @@ def test_step_3e_5_reaches_the_run_with_an_output_step_that_follows(load_case, c
     case = load_case("run_2000rpm")
     seen = {}
 
-    def fake_run(train, options, settings, names, out, say=print, progress=True):
+    def fake_run(train, options, settings, names, out, say=print, progress=True, **files):
         seen["settings"] = settings
         raise RuntimeError("stop here")
 
