@@ -9,6 +9,7 @@ they are the run's coordinates in the study store (e.g. ``{"speed_rpm": 1400.0, 
 from __future__ import annotations
 
 from dataclasses import dataclass, field, fields
+from pathlib import Path
 from typing import Any, Mapping
 
 from exudyn_model.config.params import TrainParams
@@ -47,8 +48,8 @@ class RunSpec:
     labels: Mapping[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        if self.config is not None and not isinstance(self.config, str):
-            object.__setattr__(self, "config", str(self.config))
+        if self.config is not None:  # absolute: a worker may run in another folder
+            object.__setattr__(self, "config", str(Path(self.config).expanduser().absolute()))
         for what in ("overrides", "options", "solver", "labels"):
             object.__setattr__(self, what, _copy(getattr(self, what), what))
         known = {f.name for f in fields(ModelOptions)}

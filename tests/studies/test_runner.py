@@ -159,3 +159,15 @@ def test_spec_key_is_the_resolved_content():
         RunSpec(options={"shaft": "rigid"})
     with pytest.raises(ValueError, match="label"):
         RunSpec(labels={"status": 1})
+
+
+def test_labels_become_dimensions(tmp_path):
+    """Study.by_labels: speed x variant instead of run, each value at its place."""
+    from exudyn_model.studies.store import build_dataset
+
+    labels = [{"speed_rpm": s, "variant": v} for s in (1000.0, 2000.0) for v in ("a", "b")]
+    recs = [{"key": f"k{i}", "status": "complete", "error": "", "wall_s": 1.0, "summary": {"x_N": float(i)},
+             "features": {}, "labels": lab} for i, lab in enumerate(labels)]
+    grid = Study(tmp_path, build_dataset(labels, recs, {})).by_labels()
+    assert dict(grid["x_N"].sizes) == {"speed_rpm": 2, "variant": 2}
+    assert grid["x_N"].sel(speed_rpm=2000.0, variant="a").item() == 2.0
