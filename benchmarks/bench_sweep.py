@@ -4,7 +4,8 @@
 
 Each case runs the same `--runs` engine speeds (800-2400 r/min) into a fresh folder (no resume), the
 reduction cache warm (the first run of the script warms it). Wall time includes starting the workers.
-Prints wall and CPU time of this process, the load average before and after, the speed-up of 2
+Prints wall time, CPU time of this process and of the workers (getrusage of the reaped children: on a
+loaded machine the CPU time is the fair comparison), the load average before and after, the speed-up of 2
 workers over 1 (target >= 1.8x) and the Dask overhead against the local pool (target <= 10 %), and
 checks that every case's mesh forces are bit-identical. Results: docs/performance.md, last section.
 """
@@ -15,6 +16,7 @@ from concurrent.futures import ProcessPoolExecutor
 import multiprocessing
 import os
 from pathlib import Path
+import resource
 import shutil
 import tempfile
 import time
@@ -34,6 +36,7 @@ def specs(n: int, t_end: float, shafts: str) -> list[RunSpec]:
 def run_case(case: str, sp, out: Path):
     workers = int(case[-1])
     t0, c0, l0 = time.perf_counter(), time.process_time(), os.getloadavg()[0]
+    k0 = _children_cpu()
     if case.startswith("pool"):
         with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as ex:
             study = run_study(sp, out, executor=ex, say=lambda m: None)
@@ -45,7 +48,14 @@ def run_case(case: str, sp, out: Path):
             study = run_study(sp, out, scheduler=client, say=lambda m: None)
     wall = time.perf_counter() - t0
     assert (study.dataset["status"].values == "complete").all(), study.dataset["error"].values
-    return wall, time.process_time() - c0, l0, os.getloadavg()[0], study
+    return wall, time.process_time() - c0, _children_cpu() - k0, l0, os.getloadavg()[0], study
+
+
+def _children_cpu() -> float:
+    """User + system CPU time [s] of the finished (waited-for) child processes and theirs: the workers
+    once their pool or cluster is closed (a Dask worker is a child of its nanny, a child of this process)."""
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
 
 
 def main(argv=None) -> int:
@@ -59,25 +69,25 @@ def main(argv=None) -> int:
     sp = specs(a.runs, a.t_end, a.shafts)
     warm_reductions(sp, say=lambda m: None)
     root = Path(tempfile.mkdtemp(prefix="bench-sweep-"))
-    res, ref = {}, None
+    res, cpu_w, ref = {}, {}, None
     print(f"{a.runs} runs, {a.shafts} shafts, t_end {a.t_end} s, {os.cpu_count()} cores")
-    print("| case | wall s | CPU s (main process) | load before / after |")
-    print("|---|---|---|---|")
+    print("| case | wall s | CPU s main process | CPU s workers | load before / after |")
+    print("|---|---|---|---|---|")
     for case in a.cases:
-        wall, cpu, l0, l1, study = run_case(case, sp, root / case)
-        res[case] = wall
+        wall, cpu, cpu_workers, l0, l1, study = run_case(case, sp, root / case)
+        res[case], cpu_w[case] = wall, cpu + cpu_workers
         forces = [study.load(i)["mesh:pair1:force"] for i in range(a.runs)]
         if ref is None:
             ref = forces
         assert all(np.array_equal(x, y) for x, y in zip(forces, ref)), f"{case}: results differ"
-        print(f"| {case} | {wall:.1f} | {cpu:.1f} | {l0:.1f} / {l1:.1f} |", flush=True)
+        print(f"| {case} | {wall:.1f} | {cpu:.1f} | {cpu_workers:.1f} | {l0:.1f} / {l1:.1f} |", flush=True)
     for kind in ("pool", "dask"):
         if f"{kind}1" in res and f"{kind}2" in res:
             print(f"{kind}: 2 workers {res[f'{kind}1'] / res[f'{kind}2']:.2f}x faster than 1 (target >= 1.8x)")
     for w in ("1", "2"):
         if f"pool{w}" in res and f"dask{w}" in res:
-            print(f"Dask overhead on {w} worker(s): {100 * (res[f'dask{w}'] / res[f'pool{w}'] - 1):+.1f} % "
-                  "(target <= 10 %)")
+            print(f"Dask overhead on {w} worker(s): wall {100 * (res[f'dask{w}'] / res[f'pool{w}'] - 1):+.1f} %, "
+                  f"CPU (main + workers) {100 * (cpu_w[f'dask{w}'] / cpu_w[f'pool{w}'] - 1):+.1f} % (target <= 10 %)")
     print("all cases bit-identical")
     shutil.rmtree(root, ignore_errors=True)
     return 0
