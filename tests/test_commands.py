@@ -7,8 +7,8 @@ import sys
 import pytest
 
 COMMANDS = {"powertrain-run": "--mesh-law", "powertrain-validate": "--shafts", "powertrain-engine": "--crankshaft",
-            "powertrain-modal": "--f-max", "powertrain-excitations": "--bearing", "powertrain-ablation": "--scheduler",
-            "powertrain-report": "RUN_DIR"}
+            "powertrain-modal": "--f-max", "powertrain-excitations": "--bearing",
+            "powertrain-ablation": "--scheduler", "powertrain-report": "RUN_DIR"}
 
 
 @pytest.mark.parametrize("command", sorted(COMMANDS))

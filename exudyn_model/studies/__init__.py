@@ -1,1 +1,1 @@
-"""Studies: many runs of the train through a process pool or a Dask cluster into one labelled store (docs/studies.md)."""
+"""Studies: many runs of the train, on a process pool or a Dask cluster, into one labelled store (docs/studies.md)."""

@@ -93,9 +93,10 @@ def ablation_features(results) -> dict:
         out[f"{pair}.fraction_separated"] = float(np.mean(drive_off & (coast[m] <= 0.0) if coast is not None
                                                           else drive_off))
     w_out = results[f"omega:{meta['output_gear']}"][m]
-    w_theory = float(meta["operating_point"]["engine_speed_rad_s"]) * float(meta["gear_ratio"]) * np.sign(w_out.mean())
+    w_engine = float(meta["operating_point"]["engine_speed_rad_s"])
+    w_theory = w_engine * float(meta["gear_ratio"]) * np.sign(w_out.mean())
     out["output_speed_error_percent"] = float(100 * np.max(np.abs(w_out - w_theory)) / abs(w_theory))
-    f_crank = float(meta["operating_point"]["engine_speed_rad_s"]) / (2 * np.pi)
+    f_crank = w_engine / (2 * np.pi)
     targets = {pair: f for pair, f in fm.items()} | {f"EO{k}": k * f_crank for k in ENGINE_ORDERS}
     for b in meta["bearings"]:
         f, amp = amplitude_spectrum(t, results[f"bearing:{b}:Fy"][m])

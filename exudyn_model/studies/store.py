@@ -2,7 +2,8 @@
 
 * coordinates over ``run``: every label of the specs (``speed_rpm``, ``variant``, ...) and ``key`` (the
   run's folder ``runs/<key>/``);
-* ``status`` ("complete" | "failed": the solver stopped | "interrupted": Ctrl-C / SIGTERM | "error" | "pending"), ``error`` (the message), ``wall_s``;
+* ``status`` ("complete" | "failed": the solver stopped | "interrupted": Ctrl-C / SIGTERM | "error" |
+  "pending"), ``error`` (the message), ``wall_s``;
 * the scalar summary numbers of each run (studies.task.flat_summary: ``mesh.pair1.rms_N``, ...) and the
   features of the study's ``reduce`` (scalars over ``run``, arrays over ``run`` and their own dims;
   runs without them hold NaN);

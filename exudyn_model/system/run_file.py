@@ -24,7 +24,8 @@ import json
 import numpy as np
 
 ENGINE = "h5netcdf"
-COMPRESSION = {"zlib": True, "complevel": 1, "shuffle": True}  # level 1: as small as 4 and 9, faster (docs/studies.md)
+# zlib level 1: as small as levels 4 and 9, and faster (docs/studies.md)
+COMPRESSION = {"zlib": True, "complevel": 1, "shuffle": True}
 # provenance keys copied from meta["provenance"] into the global attributes (ncdump shows them)
 PROVENANCE_ATTRS = ("config_hash", "resolved_toml", "package_version", "exudyn_version", "python_version",
                     "command_line", "load_average", "created_utc", "host")
