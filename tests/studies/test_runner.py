@@ -171,3 +171,17 @@ def test_labels_become_dimensions(tmp_path):
     grid = Study(tmp_path, build_dataset(labels, recs, {})).by_labels()
     assert dict(grid["x_N"].sizes) == {"speed_rpm": 2, "variant": 2}
     assert grid["x_N"].sel(speed_rpm=2000.0, variant="a").item() == 2.0
+
+
+def test_the_cache_is_warmed_once_per_shaft_set(monkeypatch):
+    """Three speeds with one shaft kind are one shaft set (built once); another shaft kind is a second;
+    with caching off nothing is built."""
+    from exudyn_model.studies import warm
+
+    built = []
+    monkeypatch.setattr(warm, "build_train", lambda train, options, progress=None: built.append(options.shafts))
+    assert warm.warm_reductions(_specs(), say=lambda m: None) == 1 and built == ["rigid"]
+    rotor = RunSpec(overrides={"engine.speed_rpm": 1400.0}, options={"shafts": "rotor"}, solver={"t_end": 0.02})
+    assert warm.warm_reductions(_specs() + [rotor], say=lambda m: None) == 2 and built[1:] == ["rigid", "rotor"]
+    monkeypatch.setenv("POWERTRAIN_CACHE", "off")
+    assert warm.warm_reductions(_specs(), say=lambda m: None) == 0 and len(built) == 3
