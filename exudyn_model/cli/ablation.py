@@ -4,7 +4,7 @@ Sources (exudyn_model.studies.ablation): TVMS, mesh error, dynamic engine torque
 bearing flexibility, shaft flexibility, tooth separation. The runs go through a local process pool
 (--workers, default one per core) or a Dask cluster (--scheduler tcp://host:8786) into DIR/runs/,
 the store into DIR/study.nc; the table goes to DIR/ablation.md + ablation.json and the bar chart to
-DIR/ablation.png (`powertrain-report DIR` redraws them). A rerun into the same DIR runs only what is
+DIR/ablation.png (`powertrain report DIR` redraws them). A rerun into the same DIR runs only what is
 missing.
 """
 from __future__ import annotations
@@ -12,7 +12,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from exudyn_model.cli.common import add_train_arguments, fail, load_train_arguments, warn_implausible
+from exudyn_model.cli.common import (add_progress_arguments, add_train_arguments, fail, load_train_arguments,
+                                     warn_implausible)
 from exudyn_model.config.params import ConfigError
 from exudyn_model.config.run_limits import check_option, check_out_dir, check_train_run, output_step
 from exudyn_model.studies.ablation import ablation_features, ablation_specs, check_variants, variants
@@ -37,7 +38,7 @@ def main(argv=None) -> int:
     ap.add_argument("--variants", default=",".join(variants()),
                     help="comma-separated variants among " + ", ".join(variants()) + " (default: all)")
     ap.add_argument("--no-figures", action="store_true", help="the table only, no bar chart")
-    ap.add_argument("--quiet", action="store_true", help="print errors only")
+    add_progress_arguments(ap)
     a = ap.parse_args(argv)
     say = (lambda m: None) if a.quiet else (lambda m: print(m, flush=True))
     try:

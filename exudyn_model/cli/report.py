@@ -6,7 +6,7 @@ RUN_DIR is one of:
   same files (byte for byte for the summaries) as at run time;
 * one run folder (results.nc + metadata.json, e.g. DIR/baseline or a study's runs/<key>): its
   summary and the figures of one run (Fig. 13, 14);
-* a study folder (study.nc: powertrain-ablation, a speed sweep, run_study): the ablation table and bar
+* a study folder (study.nc: powertrain ablation, a speed sweep, run_study): the ablation table and bar
   chart for an ablation study, otherwise a table of the runs (labels, status, mesh-force RMS).
 
 --csv also writes each reloaded run's main signals as signals.csv (units in the header).
@@ -16,7 +16,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from exudyn_model.cli.common import fail
+from exudyn_model.cli.common import add_progress_arguments, fail
 from exudyn_model.config.files import write_text_atomic
 from exudyn_model.report.case_report import write_case_report
 from exudyn_model.studies.ablation_report import write_ablation_report
@@ -64,7 +64,7 @@ def main(argv=None) -> int:
     ap.add_argument("--out", default=None, help="where the report goes (default: RUN_DIR)")
     ap.add_argument("--no-figures", action="store_true", help="the summary only, no figures")
     ap.add_argument("--csv", action="store_true", help="also write each run's signals.csv")
-    ap.add_argument("--quiet", action="store_true", help="print errors only")
+    add_progress_arguments(ap)
     a = ap.parse_args(argv)
     say = (lambda m: None) if a.quiet else (lambda m: print(m, flush=True))
     try:

@@ -5,7 +5,7 @@ excitation (TVMS, mesh error, tooth contact with backlash, flexible bearings, dy
 torque behind the engine inertia and the flexible coupling), rigid supports (paper
 Fig. 15 a, 16 b) and the average engine torque (Fig. 15 b, 17); writes the
 results of each run (results.nc with units and provenance, metadata.json; signals.csv with --csv;
-`powertrain-report DIR` redraws the figures and the summary from them), Fig. 13-17 as PNG and
+`powertrain report DIR` redraws the figures and the summary from them), Fig. 13-17 as PNG and
 summary.json + summary.md into DIR (default results/run_2000rpm).
 
 --engine multibody replaces the analytic engine torque by the multibody engine
@@ -15,21 +15,27 @@ way), --coupling coupled puts the engine into the train behind the flexible
 coupling of the train file's [coupling] section. The average-engine variant of a
 coupled run uses the two-stage multibody engine's mean torque. The choice is
 recorded in each run's metadata.json ("engine").
+
+--animate also writes a ParaView animation of each run into DIR/<variant>/animation
+(exudyn_model.system.animation, docs/paraview.md).
 """
 from __future__ import annotations
 
 import argparse
 import sys
 
-from exudyn_model.cli.common import add_train_arguments, fail, load_train_arguments, warn_implausible
+from exudyn_model.cli.common import (add_progress_arguments, add_train_arguments, fail, load_train_arguments,
+                                     reporter, warn_implausible)
 from exudyn_model.config.params import ConfigError
 from exudyn_model.config.parts import check_crankshaft_matches_engine
 from exudyn_model.config.run_limits import check_option, check_out_dir, check_train_run, output_step
 from exudyn_model.mbs.solve import SolverSettings
 from exudyn_model.report.case_report import write_case_report
+from exudyn_model.system.animation import DEFAULT_FPS, DEFAULT_LENGTH, AnimationSpec
 from exudyn_model.system.options import ModelOptions
 from exudyn_model.system.provenance import provenance
 from exudyn_model.system.steady_case import VARIANTS, check_variants, run_variants
+from fem.optional import MissingDependency
 
 
 def _backlash(text, train):
@@ -56,10 +62,23 @@ def _overrides(a) -> dict:
     return {"engine.speed_rpm": a.speed_rpm} if a.speed_rpm is not None else {}
 
 
+def _animation(a, ap, settings):
+    """The AnimationSpec of --animate and its options (None without --animate)."""
+    if not a.animate:
+        given = [o for o, v in (("--animate-window", a.animate_window), ("--animate-fps", a.animate_fps),
+                                ("--animate-scale", a.animate_scale)) if v != ap.get_default(o[2:].replace("-", "_"))]
+        if given:
+            raise ValueError(f"{', '.join(given)} needs --animate")
+        return None
+    spec = AnimationSpec(window=a.animate_window, fps=a.animate_fps, scale=a.animate_scale)
+    spec.check_run(settings.t_end, settings.output_step)
+    return spec
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     add_train_arguments(ap)
-    ap.add_argument("--quiet", action="store_true", help="print errors only (no progress)")
+    add_progress_arguments(ap)
     ap.add_argument("--out", default="results/run_2000rpm", help="output folder (default: %(default)s)")
     ap.add_argument("--csv", action="store_true",
                     help="also write each run's main signals as signals.csv (SI units in the header); results.nc "
@@ -103,8 +122,20 @@ def main(argv=None) -> int:
                     help="multibody engine to transmission (default: %(default)s)")
     ap.add_argument("--crankshaft", choices=("rigid", "ffrf"), default="rigid",
                     help="crankshaft of the multibody engine (default: %(default)s)")
+    ap.add_argument("--animate", action="store_true",
+                    help="also write a ParaView animation of each run (DIR/<variant>/animation/train.pvd: the shaft "
+                         "meshes deformed and turning, the gears, the bearing forces; docs/paraview.md)")
+    ap.add_argument("--animate-window", type=float, nargs=2, metavar=("T0", "T1"), default=None,
+                    help=f"simulated time window of the animation [s] (default: the last {DEFAULT_LENGTH:g} s)")
+    ap.add_argument("--animate-fps", type=float, default=DEFAULT_FPS,
+                    help="animation frames per simulated second, at most the sample rate "
+                         "(default: %(default)s)")
+    ap.add_argument("--animate-scale", type=float, default=1.0,
+                    help="factor on the displacements and tilts in the frames' geometry (the point data "
+                         "'displacement' stays true size; default: %(default)s)")
     a = ap.parse_args(argv)
-    say = (lambda m: None) if a.quiet else (lambda m: print(m, flush=True))
+    rep = reporter(a)
+    say = rep.say
     try:
         try:
             names = check_variants(a.variants.split(","))
@@ -125,19 +156,20 @@ def main(argv=None) -> int:
         options = ModelOptions(shafts=a.shafts, engine_model=a.engine, coupling=a.coupling,
                                crankshaft=a.crankshaft, bearing_tilt=a.bearing_tilt, **mesh)
         out = check_out_dir("--out", a.out)
+        animation = _animation(a, ap, settings)
     except (ConfigError, ValueError) as e:
         return fail(e)
     warn_implausible(train)
     try:
-        runs = run_variants(train, options, settings, names, out, say=say, progress=not a.quiet, csv=a.csv,
-                            provenance=provenance(a.config, _overrides(a)))
-    except (ConfigError, ValueError, RuntimeError, OSError) as e:
+        runs = run_variants(train, options, settings, names, out, say=say, progress=rep, animation=animation,
+                            csv=a.csv, provenance=provenance(a.config, _overrides(a)))
+    except (ConfigError, ValueError, RuntimeError, OSError, MissingDependency) as e:
         return fail(e)
     if not runs.completed:
         print(f"[{runs.stopped}] stopped: {runs.results[runs.stopped].message} (saved to {out / runs.stopped})",
               file=sys.stderr)
         return 1
-    files = write_case_report(runs.results, out)  # the same writer as powertrain-report (cli.report)
+    files = write_case_report(runs.results, out)  # the same writer as powertrain report (cli.report)
     say(f"done in {runs.wall_s:.1f} s; results in {out}/")
     for f in files:
         say(f"  {f}")

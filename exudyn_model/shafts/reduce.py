@@ -12,6 +12,7 @@ from functools import partial
 from typing import Callable
 
 from exudyn_model.config.params import TrainParams
+from exudyn_model.mbs.progress import callback_phase
 from exudyn_model.shafts.ffrf import ffrf_precompute
 from exudyn_model.shafts.rotor import rotor_precompute
 from fem.cache import cache_key
@@ -28,13 +29,16 @@ def reduce_train_shaft(train: TrainParams, name: str, *, with_ffrf: bool = True,
                        progress: Callable[[str], None] | None = None, **overrides) -> ReducedShaft:
     """Mesh, assemble and reduce shaft `name` of `train` (cached). with_ffrf:
     store Exudyn's FFRF precomputations; with_rotor: store the gyroscopic
-    matrix of the stationary-frame rotor (exudyn_model.shafts.rotor)."""
+    matrix of the stationary-frame rotor (exudyn_model.shafts.rotor). progress: a one-string callback, or a
+    ``mbs.progress.Reporter`` (a phase with the elapsed time while the shaft is meshed and reduced)."""
     extra = {}
     if with_ffrf:
         extra["ffrf"] = ffrf_precompute
     if with_rotor:
         extra["rotor"] = partial(rotor_precompute, density=train.shaft(name).geometry.material.density)
     geometry, settings = train.shaft(name).geometry, reduction_settings(train, **overrides)
-    # one process reduces a shaft, the others wait and load it (fem.cache_lock; studies run many at once)
-    with locked("shaft", cache_key(geometry, settings, sorted(extra))[:32]):
-        return reduce_shaft(geometry, settings, extra=extra, progress=progress)
+    # one process reduces a shaft, the others wait and load it (fem.cache_lock; studies run many at once);
+    # a Reporter (mbs.progress) shows the reduction as one phase, from its first message (a cache hit shows nothing)
+    with locked("shaft", cache_key(geometry, settings, sorted(extra))[:32]), \
+            callback_phase(progress, f"{name}: shaft reduction") as say:
+        return reduce_shaft(geometry, settings, extra=extra, progress=say)
