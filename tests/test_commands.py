@@ -13,10 +13,11 @@ import pytest
 from exudyn_model.cli import main as dispatcher
 
 COMMANDS = {"powertrain-run": "--mesh-law", "powertrain-validate": "--shafts", "powertrain-engine": "--crankshaft",
-            "powertrain-modal": "--f-max", "powertrain-excitations": "--bearing"}
+            "powertrain-modal": "--f-max", "powertrain-excitations": "--bearing",
+            "powertrain-ablation": "--scheduler", "powertrain-report": "RUN_DIR"}
 # one option each subcommand's --help must list (its own parser answered)
 SUBCOMMAND_OPTION = {"run": "--mesh-law", "validate": "--shafts", "engine": "--crankshaft", "modal": "--f-max",
-                     "excitations": "--bearing"}
+                     "excitations": "--bearing", "ablation": "--scheduler", "report": "RUN_DIR"}
 HELP_CPU_S = 1.0  # the bound for every subcommand's --help (CPU time: wall time grows with the load)
 
 

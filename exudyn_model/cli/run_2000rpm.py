@@ -4,7 +4,8 @@ Runs the train three times (exudyn_model.system.steady_case): the baseline with 
 excitation (TVMS, mesh error, tooth contact with backlash, flexible bearings, dynamic engine
 torque behind the engine inertia and the flexible coupling), rigid supports (paper
 Fig. 15 a, 16 b) and the average engine torque (Fig. 15 b, 17); writes the
-results of each run (NPZ, CSV, metadata), Fig. 13-17 as PNG and
+results of each run (results.nc with units and provenance, metadata.json; signals.csv with --csv;
+`powertrain report DIR` redraws the figures and the summary from them), Fig. 13-17 as PNG and
 summary.json + summary.md into DIR (default results/run_2000rpm).
 
 --engine multibody replaces the analytic engine torque by the multibody engine
@@ -21,21 +22,18 @@ recorded in each run's metadata.json ("engine").
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 
 from exudyn_model.cli.common import (add_progress_arguments, add_train_arguments, fail, load_train_arguments,
                                      reporter, warn_implausible)
-from exudyn_model.config.files import write_text_atomic
 from exudyn_model.config.params import ConfigError
 from exudyn_model.config.parts import check_crankshaft_matches_engine
 from exudyn_model.config.run_limits import check_option, check_out_dir, check_train_run, output_step
 from exudyn_model.mbs.solve import SolverSettings
-from exudyn_model.report.analysis import summary
-from exudyn_model.report.figures import case_figures
-from exudyn_model.report.summary import case_markdown
+from exudyn_model.report.case_report import write_case_report
 from exudyn_model.system.animation import DEFAULT_FPS, DEFAULT_LENGTH, AnimationSpec
 from exudyn_model.system.options import ModelOptions
+from exudyn_model.system.provenance import provenance
 from exudyn_model.system.steady_case import VARIANTS, check_variants, run_variants
 from fem.optional import MissingDependency
 
@@ -59,6 +57,11 @@ def _backlash(text, train):
     return out[""] if "=" not in text else out
 
 
+def _overrides(a) -> dict:
+    """The train-file overrides of the command line (cli.common.load_train_arguments)."""
+    return {"engine.speed_rpm": a.speed_rpm} if a.speed_rpm is not None else {}
+
+
 def _animation(a, ap, settings):
     """The AnimationSpec of --animate and its options (None without --animate)."""
     if not a.animate:
@@ -77,6 +80,9 @@ def main(argv=None) -> int:
     add_train_arguments(ap)
     add_progress_arguments(ap)
     ap.add_argument("--out", default="results/run_2000rpm", help="output folder (default: %(default)s)")
+    ap.add_argument("--csv", action="store_true",
+                    help="also write each run's main signals as signals.csv (SI units in the header); results.nc "
+                         "holds every signal in any case")
     ap.add_argument("--shafts", choices=("rotor", "ffrf", "rigid"), default="rotor",
                     help="shaft model: rotor (the Craig-Bampton shafts as linear rotors in the non-rotating "
                          "frame, docs/rotor_body.md), ffrf (the same shafts as ObjectFFRFreducedOrder bodies, "
@@ -155,19 +161,17 @@ def main(argv=None) -> int:
         return fail(e)
     warn_implausible(train)
     try:
-        runs = run_variants(train, options, settings, names, out, say=say, progress=rep, animation=animation)
+        runs = run_variants(train, options, settings, names, out, say=say, progress=rep, animation=animation,
+                            csv=a.csv, provenance=provenance(a.config, _overrides(a)))
     except (ConfigError, ValueError, RuntimeError, OSError, MissingDependency) as e:
         return fail(e)
     if not runs.completed:
         print(f"[{runs.stopped}] stopped: {runs.results[runs.stopped].message} (saved to {out / runs.stopped})",
               file=sys.stderr)
         return 1
-    summaries = {name: summary(r) | {"engine": r.meta["engine"]} for name, r in runs.results.items()}
-    figs = case_figures(runs.results, out)
-    write_text_atomic(out / "summary.json", json.dumps(summaries, indent=2))
-    write_text_atomic(out / "summary.md", case_markdown(summaries))
+    files = write_case_report(runs.results, out)  # the same writer as powertrain report (cli.report)
     say(f"done in {runs.wall_s:.1f} s; results in {out}/")
-    for f in figs + [out / "summary.json", out / "summary.md"]:
+    for f in files:
         say(f"  {f}")
     return 0
 

@@ -15,6 +15,8 @@ from exudyn_model.config.params import TrainParams
 from exudyn_model.mbs.progress import callback_phase
 from exudyn_model.shafts.ffrf import ffrf_precompute
 from exudyn_model.shafts.rotor import rotor_precompute
+from fem.cache import cache_key
+from fem.cache_lock import locked
 from fem.pipeline import ReducedShaft, ReductionSettings, reduce_shaft
 
 
@@ -34,7 +36,9 @@ def reduce_train_shaft(train: TrainParams, name: str, *, with_ffrf: bool = True,
         extra["ffrf"] = ffrf_precompute
     if with_rotor:
         extra["rotor"] = partial(rotor_precompute, density=train.shaft(name).geometry.material.density)
+    geometry, settings = train.shaft(name).geometry, reduction_settings(train, **overrides)
+    # one process reduces a shaft, the others wait and load it (fem.cache_lock; studies run many at once);
     # a Reporter (mbs.progress) shows the reduction as one phase, from its first message (a cache hit shows nothing)
-    with callback_phase(progress, f"{name}: shaft reduction") as say:
-        return reduce_shaft(train.shaft(name).geometry, reduction_settings(train, **overrides), extra=extra,
-                            progress=say)
+    with locked("shaft", cache_key(geometry, settings, sorted(extra))[:32]), \
+            callback_phase(progress, f"{name}: shaft reduction") as say:
+        return reduce_shaft(geometry, settings, extra=extra, progress=say)

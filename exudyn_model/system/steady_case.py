@@ -76,12 +76,14 @@ def prepare_out(out) -> Path:
 
 def run_variants(train: TrainParams, options: ModelOptions, settings: SolverSettings, names, out,
                  say: Callable[[str], None] = print, progress=True,
-                 animation: AnimationSpec | None = None) -> CaseRuns:
+                 animation: AnimationSpec | None = None, csv: bool = False,
+                 provenance: dict | None = None) -> CaseRuns:
     """Run the variants `names` of the case (module docstring) into folder `out` (prepare_out). progress: a
     ``mbs.progress.Reporter`` (its messages, a bar or sparse lines per reduction, preload and run, an overall
     ETA), or True / False: a new one whose messages go to `say`; animation: also write each run's ParaView
     animation into ``out/<variant>/animation`` (exudyn_model.system.animation; None: no animation sensors, the
-    plain run)."""
+    plain run); csv: also write each run's signals.csv; provenance: system.provenance.provenance of the train
+    file (stored with each run; default: the versions, command line and machine only)."""
     names = check_variants(names)
     out = prepare_out(out)
     rep = as_reporter(progress, say)
@@ -109,7 +111,9 @@ def run_variants(train: TrainParams, options: ModelOptions, settings: SolverSett
             r.meta["variant"] = name
             if animation is not None:  # what was asked for; the frames are in out/<variant>/animation
                 r.meta["animation"] = {"window_s": animation.window, "fps": animation.fps, "scale": animation.scale}
-            r.save(out / name)
+            if provenance is not None:
+                r.meta["provenance"] = provenance
+            r.save(out / name, csv=csv)
             runs.results[name] = r
             if animation is not None:
                 _animate(model, r, out / name / "animation", animation, rep.say, name)
