@@ -110,10 +110,13 @@ def running_state(model):
 
 def _linearize(mbs):
     """(M, K, D, B): the full linearized matrices and the constraint nullspace basis (n_ODE2, n_free)."""
-    M, K, D, C, N = mbs.ComputeLinearizedSystem(projectIntoConstraintNullspace=False,
-                                                returnConstraintJacobian=True, returnConstraintNullspace=True)
-    M, K, D, C, N = (np.asarray(x, float) for x in (M, K, D, C, N))
+    out = mbs.ComputeLinearizedSystem(projectIntoConstraintNullspace=False,
+                                      returnConstraintJacobian=True, returnConstraintNullspace=True)
+    M, K, D = (np.asarray(x, float) for x in out[:3])
     n = M.shape[0]
+    if len(out) < 5:  # no constraints: Exudyn returns M, K, D only
+        return M, K, D, np.eye(n)
+    C, N = (np.asarray(x, float) for x in out[3:5])
     B = N if N.shape[0] == n else N.T
     if np.abs(C.T @ B if C.shape[0] == n else C @ B).max() > 1e-6 * max(1.0, np.abs(C).max()):
         raise RuntimeError("the constraint nullspace returned by Exudyn does not annihilate the constraints")
