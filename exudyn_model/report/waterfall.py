@@ -21,10 +21,33 @@ from pathlib import Path
 
 import numpy as np
 
-from exudyn_model.report.analysis import amplitude_at
+from exudyn_model.report.analysis import amplitude_at, amplitude_spectrum
 from exudyn_model.report.figures import _plt, _save
 
 ORDER_MAP_RANGE_DB = 60.0  # colour range of the order map below its largest amplitude
+SWEEP_SIGNAL_PREFIXES = ("mesh:", "bearing:")
+SWEEP_SIGNAL_ENDS = (":force", ":Fx", ":Fy")
+
+
+def sweep_signals(results) -> list[str]:
+    """The signals a speed sweep analyses: each pair's drive-flank mesh force and each bearing's
+    radial support forces Fx, Fy."""
+    return sorted(k for k in results.signals if k.startswith(SWEEP_SIGNAL_PREFIXES) and k.endswith(SWEEP_SIGNAL_ENDS))
+
+
+def run_spectra(results, f_max: float, t_start: float | None = None) -> dict[str, np.ndarray]:
+    """{"frequency_Hz": f (n_f,), signal: amplitude (n_f,) [signal unit]} of one run over its steady
+    window (results.window(t_start): by default the last 60 %), bins up to f_max [Hz]."""
+    if not f_max > 0:
+        raise ValueError(f"f_max must be > 0 Hz, got {f_max!r}")
+    m = results.window(t_start)
+    out = {}
+    for name in sweep_signals(results):
+        f, a = amplitude_spectrum(results.t[m], results[name][m])
+        keep = f <= f_max
+        out.setdefault("frequency_Hz", f[keep])
+        out[name] = a[keep]
+    return out
 
 
 def _check(speeds_rpm, f, amp):

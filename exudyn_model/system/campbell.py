@@ -116,13 +116,15 @@ def campbell(config: str | None, speeds_rpm, options: ModelOptions = ModelOption
              say: Callable[[str], None] = lambda msg: None, map_=map) -> Campbell:
     """Campbell data of the train over `speeds_rpm` (ascending, [r/min]; module docstring);
     f_max [Hz]: keep the tracked modes that lie below it at some speed (None: all).
-    map_: a map over the speeds (e.g. an Executor's ``map``; default: in this process)."""
+    map_: a map over the speeds after the first (e.g. an Executor's ``map``; default: in this process)."""
     speeds = np.asarray(speeds_rpm, float)
     if speeds.ndim != 1 or len(speeds) < 2 or np.any(np.diff(speeds) <= 0):
         raise ValueError(f"speeds_rpm must be at least two ascending speeds, got {speeds_rpm!r}")
     n = len(speeds)
-    modes = list(map_(modes_at_speed, [config] * n, list(speeds), [options] * n, [overrides] * n,
-                      [1.0] * n, [damped] * n))
+    # the first speed here: it fills the shaft-reduction cache before the others fan out
+    modes = [modes_at_speed(config, speeds[0], options, overrides, 1.0, damped)]
+    modes += list(map_(modes_at_speed, [config] * (n - 1), list(speeds[1:]), [options] * (n - 1),
+                       [overrides] * (n - 1), [1.0] * (n - 1), [damped] * (n - 1)))
     say(f"campbell: {n} speeds, {min(len(m.frequencies) for m in modes)} modes each")
     index, mac = track_modes([m.shapes for m in modes])
     F = np.array([m.frequencies[i] for m, i in zip(modes, index)])
