@@ -32,8 +32,7 @@ from exudyn_model.config.params import ConfigError
 from exudyn_model.config.parts import load_checked
 from exudyn_model.config.run_limits import check_out_dir, check_train_run, output_step
 from exudyn_model.mbs.solve import SolverSettings
-from exudyn_model.report.campbell import (find_crossings, plot_campbell, resonance_rows, resonance_table_md,
-                                          resonances)
+from exudyn_model.report.campbell import find_crossings, plot_campbell, resonance_rows, resonance_table_md, resonances
 from exudyn_model.report.waterfall import order_amplitudes, plot_order_map, plot_waterfall, run_spectra
 from exudyn_model.studies.executors import make_executor
 from exudyn_model.studies.runner import Study, run_study

@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 from exudyn_model.report.analysis import amplitude_spectrum
-from exudyn_model.report.campbell import (Crossing, find_crossings, plot_campbell, resonance_rows,
-                                          resonance_table_md, resonances)
+from exudyn_model.report.campbell import (Crossing, find_crossings, plot_campbell, resonance_rows, resonance_table_md,
+                                          resonances)
 from exudyn_model.report.waterfall import order_amplitudes, plot_order_map, plot_waterfall
 
 SPEEDS = np.arange(800.0, 2401.0, 50.0)
