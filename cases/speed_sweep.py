@@ -1,7 +1,7 @@
 """Speed sweep: steady runs over engine speeds, Campbell diagram, order maps, resonance table.
 
-The program is exudyn_model.cli.speed_sweep; `python cases/speed_sweep.py --help` lists its options
-(docs/speed_sweep.md).
+The program is exudyn_model.cli.speed_sweep (installed as `powertrain-sweep`);
+`python cases/speed_sweep.py --help` lists its options (docs/speed_sweep.md).
 """
 from pathlib import Path
 import sys

@@ -8,7 +8,7 @@ import pytest
 
 COMMANDS = {"powertrain-run": "--mesh-law", "powertrain-validate": "--shafts", "powertrain-engine": "--crankshaft",
             "powertrain-modal": "--f-max", "powertrain-excitations": "--bearing", "powertrain-ablation": "--scheduler",
-            "powertrain-report": "RUN_DIR"}
+            "powertrain-report": "RUN_DIR", "powertrain-sweep": "--t-end"}
 
 
 @pytest.mark.parametrize("command", sorted(COMMANDS))

@@ -1,5 +1,5 @@
-"""The speed-sweep program (exudyn_model.cli.speed_sweep): its speeds and options, the analysis
-of a finished sweep, and a three-speed sweep end to end through the study runner.
+"""The speed sweep (exudyn_model.studies.speed_sweep, exudyn_model.cli.speed_sweep): its speeds and
+options, the analysis of a finished sweep, and a three-speed sweep end to end through the study runner.
 
 References: the crossing of a linear mode track with an order line (closed form) and a response
 peaked at it (synthetic spectra) for the analysis; the runs themselves are the study runner's
@@ -10,8 +10,9 @@ import json
 import numpy as np
 import pytest
 
-from exudyn_model.cli.speed_sweep import SUPPORT, analyse, main, sweep_reduce, sweep_speeds
+from exudyn_model.cli.speed_sweep import main
 from exudyn_model.studies.runner import Study
+from exudyn_model.studies.speed_sweep import SUPPORT, analyse, sweep_reduce, sweep_speeds
 from exudyn_model.system.campbell import Campbell
 
 
