@@ -158,7 +158,8 @@ def label_kind(label: str) -> str:
 def plot_campbell(speeds_rpm, frequencies, labels, orders: dict, out_path, f_max: float | None = None,
                   marks=(), title: str = "Campbell diagram of the running train") -> Path:
     """Campbell diagram: the mode tracks (coloured by the kind of their label), the order lines
-    (engine orders grey dashed, mesh orders black), `marks` (Crossing or Resonance) circled."""
+    (engine orders grey dashed, mesh orders black), `marks` (Crossing or Resonance) circled at
+    their crossing."""
     plt = _plt()
     n = _speeds(speeds_rpm)
     F = np.asarray(frequencies, float)
@@ -176,8 +177,8 @@ def plot_campbell(speeds_rpm, frequencies, labels, orders: dict, out_path, f_max
         ax.plot(n, k * n / 60.0, ls="-" if mesh else "--", color="k" if mesh else "0.6", lw=1.2 if mesh else 0.8)
         x = min(n[-1], f_top * 60.0 / k) if k > 0 else n[-1]
         ax.annotate(name, (x, k * x / 60.0), fontsize=7, ha="right", va="bottom")
-    for m in marks:
-        s = getattr(m, "peak_speed_rpm", None) or m.speed_rpm
+    for m in marks:  # at the crossing (a Resonance's crossing speed)
+        s = getattr(m, "crossing_speed_rpm", None) or m.speed_rpm
         ax.plot([s], [m.order * s / 60.0], "o", mfc="none", mec="red", ms=9)
     ax.set_xlim(n[0], n[-1])
     ax.set_ylim(0, f_top)
