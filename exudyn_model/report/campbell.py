@@ -117,7 +117,7 @@ def resonances(crossings, speeds_rpm, order_amplitudes: dict, window_steps: int 
             A = np.asarray(per_order.get(c.source, ()), float)
             if A.shape != n.shape:
                 continue
-            med = float(np.median(A))
+            med = float(np.nanmedian(A)) if np.any(np.isfinite(A)) else np.nan
             for i in near:
                 if A[i] >= A[i - 1] and A[i] >= A[i + 1] and A[i] >= prominence * med and A[i] > 0:
                     p = A[i] / med if med > 0 else np.inf
