@@ -11,8 +11,11 @@ error is O(step^2 F'') and stays within one speed step).
 
 Resonances: a crossing is a resonance when the response at that order peaks there, i.e.
 some signal's order amplitude A(n) (exudyn_model.report.waterfall.order_amplitudes) has a
-local maximum (not at either end of the sweep) within ``window_steps`` speed steps of the
-crossing speed, at least ``prominence`` times the median of A over the sweep. The table
+peak within ``window_steps`` speed steps w of the crossing speed: a speed (not at either end of
+the sweep) where A is the largest within +-w steps and at least ``prominence`` times the
+median of A over the sweep. One peak of one order is one resonance: of the crossings that
+claim it, the one nearest to the peak's speed (modes lie closer together than the speed
+resolution of a sweep, so several crossings fall within reach of one peak). The table
 row names the source (the order: engine order or the mesh order of a pair), the mode (its
 label and frequency at the crossing), the crossing and peak speeds, and the signal with
 the most prominent peak.
@@ -108,26 +111,33 @@ def resonances(crossings, speeds_rpm, order_amplitudes: dict, window_steps: int 
     if not (isinstance(window_steps, int) and window_steps >= 0):
         raise ValueError(f"window_steps must be an integer >= 0, got {window_steps!r}")
     step = float(np.max(np.diff(n)))
-    out = []
+    w = window_steps
+    found = {}
     for c in crossings:
-        near = np.flatnonzero(np.abs(n - c.speed_rpm) <= window_steps * step + 1e-9 * step)
+        near = np.flatnonzero(np.abs(n - c.speed_rpm) <= w * step + 1e-9 * step)
         near = near[(near > 0) & (near < len(n) - 1)]  # a maximum at an end of the sweep is no peak
         best = None
         for signal, per_order in order_amplitudes.items():
             A = np.asarray(per_order.get(c.source, ()), float)
-            if A.shape != n.shape:
+            if A.shape != n.shape or not np.any(np.isfinite(A)):
                 continue
-            med = float(np.nanmedian(A)) if np.any(np.isfinite(A)) else np.nan
+            med = float(np.nanmedian(A))
             for i in near:
-                if A[i] >= A[i - 1] and A[i] >= A[i + 1] and A[i] >= prominence * med and A[i] > 0:
+                # a peak: the largest amplitude within +-w steps, prominent against the median
+                if A[i] > 0 and A[i] >= np.nanmax(A[max(i - w, 0):i + w + 1]) and A[i] >= prominence * med:
                     p = A[i] / med if med > 0 else np.inf
                     if best is None or p > best[0]:
                         best = (p, signal, i, A[i])
-        if best is not None:
-            p, signal, i, a = best
-            out.append(Resonance(c.source, c.order, c.mode, c.label, c.frequency_Hz, c.speed_rpm, float(n[i]),
-                                 float(c.order * n[i] / 60.0), signal, float(a), float(p)))
-    return out
+        if best is None:
+            continue
+        p, signal, i, a = best
+        r = Resonance(c.source, c.order, c.mode, c.label, c.frequency_Hz, c.speed_rpm, float(n[i]),
+                      float(c.order * n[i] / 60.0), signal, float(a), float(p))
+        # one peak of one order is one resonance: the crossing nearest to it
+        old = found.get((c.source, i))
+        if old is None or abs(c.speed_rpm - n[i]) < abs(old.crossing_speed_rpm - n[i]):
+            found[(c.source, i)] = r
+    return sorted(found.values(), key=lambda r: (r.crossing_speed_rpm, r.source))
 
 
 def resonance_rows(rows) -> list[dict]:

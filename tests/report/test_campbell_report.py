@@ -73,6 +73,14 @@ def test_resonance_needs_the_response_to_peak_at_the_crossing():
     assert r.amplitude == pytest.approx(210.0) and r.prominence > 2.0
     # a peak three steps away is outside the default window of two
     assert resonances([Crossing("engine 8", 8.0, 3, 1650.0, 220.0)], SPEEDS, amps) == []
+    # two crossings of the same order within reach of one peak: one resonance, the nearer crossing
+    both = [Crossing("engine 8", 8.0, 2, 1420.0, 8 * 1420.0 / 60), Crossing("engine 8", 8.0, 3, 1530.0, 204.0)]
+    (one,) = resonances(both, SPEEDS, amps)
+    assert one.mode == 3 and one.peak_speed_rpm == 1500.0
+    # a peak must dominate its +-2 steps: a second, larger maximum 100 r/min away takes it
+    bumpy = {"s": {"engine 8": _peaked(1500.0) + np.where(SPEEDS == 1600.0, 400.0, 0.0)}}
+    (two,) = resonances(cs[:1], SPEEDS, bumpy)
+    assert two.peak_speed_rpm == 1600.0
     md = resonance_table_md([r])
     assert "| engine 8 | 8 | torsion input |" in md and "1500" in md
     assert resonance_rows([r])[0]["signal"] == "bearing:B1:Fy"
