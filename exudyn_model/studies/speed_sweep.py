@@ -19,6 +19,7 @@ import numpy as np
 
 from exudyn_model.config.files import write_text_atomic
 from exudyn_model.mbs.solve import SolverSettings
+from exudyn_model.report.analysis import contact_shares
 from exudyn_model.report.campbell import find_crossings, plot_campbell, resonance_rows, resonance_table_md, resonances
 from exudyn_model.report.waterfall import order_amplitudes, plot_order_map, plot_waterfall, run_spectra
 from exudyn_model.studies.executors import make_executor
@@ -53,12 +54,17 @@ def sweep_specs(config, speeds, options: ModelOptions, settings: SolverSettings,
 
 
 def sweep_reduce(results) -> dict:
-    """Per-run numbers for the study store: each pair's dynamic RMS mesh force [N] and each
-    bearing's peak radial support force [N] over the steady window."""
+    """Per-run numbers for the study store: each pair's dynamic RMS mesh force [N] and share of the
+    time with both flanks free (contact law; report.analysis.contact_shares) and each bearing's peak
+    radial support force [N], over the steady window."""
     m = results.window()
     out = {}
     for name in results.meta.get("pairs", {}):
-        out[f"{name}_rms_dynamic_N"] = float(np.std(results[f"mesh:{name}:force"][m]))
+        F = results[f"mesh:{name}:force"][m]
+        out[f"{name}_rms_dynamic_N"] = float(np.std(F))
+        coast = results.signals.get(f"mesh:{name}:force_coast")
+        if coast is not None:  # contact law: the share of the time both flanks are free
+            out[f"{name}_fraction_separated"] = contact_shares(results.t[m], F, coast[m])["fraction_separated"]
     for name in results.meta.get("bearings", {}):
         out[f"{name}_peak_radial_N"] = float(np.max(np.hypot(results[f"bearing:{name}:Fx"][m],
                                                              results[f"bearing:{name}:Fy"][m])))

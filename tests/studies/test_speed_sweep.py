@@ -74,7 +74,7 @@ def test_three_speed_sweep_end_to_end(tmp_path):
     assert main(argv) == 0
     study = Study.open(out)
     assert list(study.dataset["status"].values) == ["complete"] * 3
-    assert set(sweep_reduce(study.load(0))) >= {"pair1_rms_dynamic_N", "pair2_rms_dynamic_N", "B1_peak_radial_N"}
+    assert set(sweep_reduce(study.load(0))) >= {"pair1_rms_dynamic_N", "pair2_fraction_separated", "B1_peak_radial_N"}
     import xarray as xr
 
     with xr.open_dataset(out / "sweep.nc", engine="h5netcdf") as ds:
