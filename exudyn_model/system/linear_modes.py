@@ -180,9 +180,8 @@ def coordinate_kinds(mbs, n: int) -> np.ndarray:
     return kinds
 
 
-def _quadratic(w):
-    """(q^H A q) per column, real part, for a precomputed A q = w[1] and shapes w[0]."""
-    Q, AQ = w
+def _quadratic(Q, AQ):
+    """Re(q^H A q) per column q of Q, given AQ = A Q."""
     return np.real(np.einsum("ij,ij->j", Q.conj(), AQ))
 
 
@@ -190,15 +189,15 @@ def energy_split(Q, K, M, parts, shafts, kinds) -> tuple[dict, dict]:
     """(strain fractions {part: (n_modes,)}, kinetic fractions {kind: (n_modes,)}) of shapes Q
     (n_ODE2, n_modes) (module docstring)."""
     Ks = 0.5 * (K + K.T)
-    total = _quadratic((Q, Ks @ Q))
+    total = _quadratic(Q, Ks @ Q)
     strain = {}
     rest = Ks.copy()
     for part, Kp in parts.items():
-        strain[part] = _quadratic((Q, Kp @ Q)) / total
+        strain[part] = _quadratic(Q, Kp @ Q) / total
         rest -= Kp
     for name, idx in shafts.items():
         R = rest[np.ix_(idx, idx)]
-        strain[f"shaft:{name}"] = _quadratic((Q[idx], R @ Q[idx])) / total
+        strain[f"shaft:{name}"] = _quadratic(Q[idx], R @ Q[idx]) / total
     strain["other"] = 1.0 - sum(strain.values())
     MQ = M @ Q
     per = np.real(Q.conj() * MQ)
@@ -275,7 +274,7 @@ def linear_modes(model, f_min: float = 1.0, gyroscopic: bool = False, damped: bo
     f, zeta, V = f[keep], zeta[keep], V[:, keep]
     Q = B @ V
     strain, kinetic = energy_split(Q, K, M, parts, shaft_coordinates(model, mbs), coordinate_kinds(mbs, M.shape[0]))
-    total = _quadratic((Q, 0.5 * (K + K.T) @ Q))
+    total = _quadratic(Q, 0.5 * (K + K.T) @ Q)
     mesh_energy = {}
     for name, mesh in (getattr(model, "meshes", {}) or {}).items():
         i1 = mbs.GetNodeODE2Index(mesh.aux_nodes[0])
