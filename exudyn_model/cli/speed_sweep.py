@@ -8,6 +8,7 @@ through the study runner (exudyn_model.studies: a local process pool, or a Dask 
 gyroscopic modes at that speed (exudyn_model.system.campbell). Written into --out:
 
   campbell.png                  modes against speed with the engine orders 4, 8, ... and the mesh orders
+  campbell.md                   the tracked modes: label, frequency at the first and last speed
   order_map_<signal>.png        spectra against speed (dB), same order lines: each pair's mesh force and
   waterfall_<signal>.png        the support forces (the largest amplitude over the bearings per bin)
   resonances.md, .json          where an order line crosses a mode AND the response peaks there

@@ -155,6 +155,21 @@ def resonance_table_md(rows, unit: str = "N") -> str:
     return head + ("\n".join(lines) if lines else "| (none) | | | | | | | | |") + "\n"
 
 
+def modes_table_md(speeds_rpm, frequencies, labels, mac=None) -> str:
+    """A markdown table of the tracked modes: label, frequency at the first and last speed [Hz],
+    their change [%] (whirl split, spin softening of the bearings) and the smallest MAC along."""
+    n = _speeds(speeds_rpm)
+    F = np.asarray(frequencies, float)
+    head = (f"| mode | label | f at {n[0]:.0f} r/min [Hz] | f at {n[-1]:.0f} r/min [Hz] | change [%] | min MAC |\n"
+            "|---|---|---|---|---|---|\n")
+    lines = []
+    for j in range(F.shape[1]):
+        m = "" if mac is None else f"{float(np.min(np.asarray(mac)[:, j])):.3f}"
+        change = 100 * (F[-1, j] / F[0, j] - 1)
+        lines.append(f"| {j} | {labels[j]} | {F[0, j]:.1f} | {F[-1, j]:.1f} | {change:+.2f} | {m} |")
+    return head + "\n".join(lines) + "\n"
+
+
 _KIND_COLORS = {"mesh": "tab:red", "torsion": "tab:purple", "bending": "tab:blue", "bearing": "tab:green",
                 "axial": "tab:olive", "other": "tab:gray"}
 

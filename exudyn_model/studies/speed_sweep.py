@@ -20,7 +20,8 @@ import numpy as np
 from exudyn_model.config.files import write_text_atomic
 from exudyn_model.mbs.solve import SolverSettings
 from exudyn_model.report.analysis import contact_shares
-from exudyn_model.report.campbell import find_crossings, plot_campbell, resonance_rows, resonance_table_md, resonances
+from exudyn_model.report.campbell import (find_crossings, modes_table_md, plot_campbell, resonance_rows,
+                                          resonance_table_md, resonances)
 from exudyn_model.report.waterfall import order_amplitudes, plot_order_map, plot_waterfall, run_spectra
 from exudyn_model.studies.executors import make_executor
 from exudyn_model.studies.runner import run_study
@@ -125,9 +126,11 @@ def analyse(speeds, f, spectra: dict, camp: Campbell, out: Path, f_max: float) -
                                     f"order map: {what}", f_max=f_max))
         files.append(plot_waterfall(speeds, f, spectra[name], camp.orders, out / f"waterfall_{_slug(name)}.png",
                                     f"waterfall: {what}", f_max=f_max))
+    write_text_atomic(out / "campbell.md", "# Modes of the running train over the sweep\n\n"
+                      + modes_table_md(speeds, camp.frequencies, labels, camp.mac))
     write_text_atomic(out / "resonances.json", json.dumps(resonance_rows(found), indent=2))
     write_text_atomic(out / "resonances.md", "# Resonances of the speed sweep\n\n" + resonance_table_md(found))
-    files += [out / "resonances.json", out / "resonances.md"]
+    files += [out / "campbell.md", out / "resonances.json", out / "resonances.md"]
     files.append(write_store(out / "sweep.nc", speeds, f, spectra, amps, camp))
     return {"files": files, "resonances": found, "crossings": crossings}
 

@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 from exudyn_model.report.analysis import amplitude_spectrum
-from exudyn_model.report.campbell import (Crossing, find_crossings, plot_campbell, resonance_rows, resonance_table_md,
-                                          resonances)
+from exudyn_model.report.campbell import (Crossing, find_crossings, modes_table_md, plot_campbell, resonance_rows,
+                                          resonance_table_md, resonances)
 from exudyn_model.report.waterfall import order_amplitudes, plot_order_map, plot_waterfall
 
 SPEEDS = np.arange(800.0, 2401.0, 50.0)
@@ -103,6 +103,13 @@ def test_order_amplitudes_recover_the_sine_amplitudes():
     np.testing.assert_allclose(got["engine 4"], a4, rtol=1e-6)
     np.testing.assert_allclose(got["mesh pair1"], a33, rtol=1e-6)
     assert np.all(np.isnan(got["far"]))
+
+
+def test_modes_table():
+    F = np.column_stack([300.0 + 0.05 * SPEEDS, np.full(len(SPEEDS), 600.0)])
+    md = modes_table_md(SPEEDS, F, ["bending output", "bearing B4"], np.ones_like(F))
+    assert "| 0 | bending output | 340.0 | 420.0 | +23.53 | 1.000 |" in md
+    assert "| 1 | bearing B4 | 600.0 | 600.0 | +0.00 | 1.000 |" in md
 
 
 def test_figures_are_written(tmp_path):
