@@ -182,21 +182,32 @@ def label_kind(label: str) -> str:
 
 def plot_campbell(speeds_rpm, frequencies, labels, orders: dict, out_path, f_max: float | None = None,
                   marks=(), title: str = "Campbell diagram of the running train") -> Path:
-    """Campbell diagram: the mode tracks (coloured by the kind of their label), the order lines
-    (engine orders grey dashed, mesh orders black), `marks` (Crossing or Resonance) circled at
-    their crossing."""
+    """Campbell diagram: the mode tracks (coloured by the kind of their label, each labelled with its
+    number and label in the right margin), the order lines (engine orders grey dashed, mesh orders
+    black), `marks` (Crossing or Resonance) circled at their crossing."""
     plt = _plt()
     n = _speeds(speeds_rpm)
     F = np.asarray(frequencies, float)
     f_top = float(np.nanmax(F)) if f_max is None else float(f_max)
-    fig, ax = plt.subplots(figsize=(8, 6))
-    seen = set()
+    fig, ax = plt.subplots(figsize=(10, 7))
+    seen, shown = set(), []
     for j in range(F.shape[1]):
         if np.nanmin(F[:, j]) > f_top:
             continue
         kind = label_kind(labels[j])
         ax.plot(n, F[:, j], color=_KIND_COLORS[kind], lw=1.0, label=None if kind in seen else kind)
         seen.add(kind)
+        if F[-1, j] <= f_top:
+            shown.append(j)
+    # each mode's label in the right margin, spread to at least 1/45 of the height apart
+    gap = f_top / 45.0
+    y_text = []
+    for j in sorted(shown, key=lambda j: F[-1, j]):
+        y_text.append((j, max(F[-1, j], y_text[-1][1] + gap) if y_text else F[-1, j]))
+    for j, y in y_text:
+        ax.annotate(f"{j} {labels[j]}", (n[-1], F[-1, j]), xytext=(n[-1] + 0.03 * (n[-1] - n[0]), y),
+                    fontsize=6, va="center", color=_KIND_COLORS[label_kind(labels[j])], annotation_clip=False,
+                    arrowprops={"arrowstyle": "-", "lw": 0.4, "color": "0.6"})
     for name, k in orders.items():
         mesh = name.startswith("mesh")
         ax.plot(n, k * n / 60.0, ls="-" if mesh else "--", color="k" if mesh else "0.6", lw=1.2 if mesh else 0.8)
