@@ -14,10 +14,12 @@ from exudyn_model.cli import main as dispatcher
 
 COMMANDS = {"powertrain-run": "--mesh-law", "powertrain-validate": "--shafts", "powertrain-engine": "--crankshaft",
             "powertrain-modal": "--f-max", "powertrain-excitations": "--bearing",
-            "powertrain-ablation": "--scheduler", "powertrain-report": "RUN_DIR"}
+            "powertrain-ablation": "--scheduler", "powertrain-report": "RUN_DIR", "powertrain-sweep": "--t-end",
+            "powertrain-run-up": "--follow-spin"}
 # one option each subcommand's --help must list (its own parser answered)
 SUBCOMMAND_OPTION = {"run": "--mesh-law", "validate": "--shafts", "engine": "--crankshaft", "modal": "--f-max",
-                     "excitations": "--bearing", "ablation": "--scheduler", "report": "RUN_DIR"}
+                     "excitations": "--bearing", "ablation": "--scheduler", "report": "RUN_DIR", "sweep": "--t-end",
+                     "run-up": "--follow-spin"}
 HELP_CPU_S = 1.0  # the bound for every subcommand's --help (CPU time: wall time grows with the load)
 
 
