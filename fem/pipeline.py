@@ -27,6 +27,7 @@ from fem.mesh_size import check_reduction_size
 from fem.reduction import CraigBamptonModel, craig_bampton
 from fem.settings import BOUNDARIES, ReductionSettings
 from fem.shaft_mesh import mesh_shaft
+from fem.threads import reduction_threads
 
 PIPELINE_VERSION = 3  # 2: FFRF extra products in mean-axis and interface frames; 3: boundary setting
 # boundary = "loaded": the Craig-Bampton boundary masters of each seat kind (indices into
@@ -93,8 +94,19 @@ def reduce_shaft(geometry: ShaftGeometry, settings: ReductionSettings = Reductio
             return ReducedShaft(geometry, settings, SolidMesh.from_arrays(hit), model, ex, True,
                                 {"load": time.perf_counter() - t0})
 
-    say = progress or (lambda msg: None)
     check_reduction_size(geometry, settings)  # ValueError before anything large is allocated
+    with reduction_threads():  # one BLAS thread (fem.threads: spinning BLAS threads under load)
+        mesh, model, ex, timings = _compute(geometry, settings, extra, progress or (lambda msg: None))
+    if use_cache:
+        arrays = {**mesh.as_arrays(), **{"cb_" + k: v for k, v in model.as_arrays().items()}}
+        for name, d in ex.items():
+            arrays.update({f"x_{name}_{k}": v for k, v in d.items()})
+        cache.store("shaft", key, arrays)
+    return ReducedShaft(geometry, settings, mesh, model, ex, False, timings)
+
+
+def _compute(geometry, settings, extra, say):
+
     timings = {}
     t0 = time.perf_counter()
     mesh = build_mesh(geometry, settings)
@@ -115,9 +127,4 @@ def reduce_shaft(geometry: ShaftGeometry, settings: ReductionSettings = Reductio
         ex[name] = dict(fn(mesh, K, M, model))
         timings[name] = time.perf_counter() - t0
     say(f"{geometry.name}: {model.n_modes} modes ({timings['reduction']:.1f} s)")
-    if use_cache:
-        arrays = {**mesh.as_arrays(), **{"cb_" + k: v for k, v in model.as_arrays().items()}}
-        for name, d in ex.items():
-            arrays.update({f"x_{name}_{k}": v for k, v in d.items()})
-        cache.store("shaft", key, arrays)
-    return ReducedShaft(geometry, settings, mesh, model, ex, False, timings)
+    return mesh, model, ex, timings

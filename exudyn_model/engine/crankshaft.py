@@ -53,12 +53,14 @@ from typing import Callable, Mapping
 
 import numpy as np
 
-from exudyn_model.shafts.ffrf import exudyn_arrays, mean_axis_basis
+from exudyn_model.shafts.ffrf import mean_axis_basis
 from fem import cache
 from fem.assembly import assemble
 from fem.crankshaft_mesh import mesh_crankshaft
+from fem.ffrf_terms import ffrf_terms
 from fem.mesh import SolidMesh
 from fem.reduction import CraigBamptonModel, craig_bampton
+from fem.threads import reduction_threads
 
 REDUCTION_VERSION = 3
 FRAMES = ("mean_axis", "interface")
@@ -160,7 +162,7 @@ class ReducedCrankshaft:
 
     marker_nodes / marker_weights: interface -> 4 node indices / weights of a rigid marker,
     position_nodes / position_weights: those of a position marker (module docstring);
-    ffrf: Exudyn FFRF arrays (exudyn_model.shafts.ffrf.exudyn_arrays) for settings.frame; timings [s]."""
+    ffrf: Exudyn FFRF arrays (fem.ffrf_terms.ffrf_terms) for settings.frame; timings [s]."""
 
     geometry: object
     settings: CrankshaftReductionSettings
@@ -193,7 +195,14 @@ def reduce_crankshaft(geometry, settings: CrankshaftReductionSettings = Cranksha
         hit = cache.load("crankshaft", key)
         if hit is not None:
             return _from_arrays(geometry, settings, hit, names)
-    say = progress or (lambda msg: None)
+    with reduction_threads():  # one BLAS thread (fem.threads: spinning BLAS threads under load)
+        arrays, red = _compute(geometry, settings, names, progress or (lambda msg: None))
+    if use_cache:
+        cache.store("crankshaft", key, arrays)
+    return red
+
+
+def _compute(geometry, settings, names, say):
 
     timings = {}
     t0 = time.perf_counter()
@@ -212,7 +221,7 @@ def reduce_crankshaft(geometry, settings: CrankshaftReductionSettings = Cranksha
     timings["reduction"] = time.perf_counter() - t0
     t0 = time.perf_counter()
     Psi = cb.mode_basis if settings.frame == "interface" else mean_axis_basis(mesh.nodes, M, cb.mode_basis)
-    ffrf = exudyn_arrays(mesh.nodes, K, M, Psi)
+    ffrf = ffrf_terms(mesh.nodes, M, Psi, K)
     timings["ffrf"] = time.perf_counter() - t0
     say(f"crankshaft: {cb.n_modes} modes ({cb.n_static} static + {cb.n_eigen} eigen), reduction "
         f"{timings['reduction']:.1f} s, FFRF terms {timings['ffrf']:.1f} s")
@@ -225,11 +234,9 @@ def reduce_crankshaft(geometry, settings: CrankshaftReductionSettings = Cranksha
               **{"x_" + k: v for k, v in ffrf.items()},
               **{f"mk_{n}": mk[n][0] for n in names}, **{f"mw_{n}": mk[n][1] for n in names},
               **{f"pk_{n}": pk[n][0] for n in names}, **{f"pw_{n}": pk[n][1] for n in names}}
-    if use_cache:
-        cache.store("crankshaft", key, arrays)
-    return ReducedCrankshaft(geometry, settings, mesh, cb, ffrf, {n: v[0] for n, v in mk.items()},
-                             {n: v[1] for n, v in mk.items()}, {n: v[0] for n, v in pk.items()},
-                             {n: v[1] for n, v in pk.items()}, False, timings)
+    return arrays, ReducedCrankshaft(geometry, settings, mesh, cb, ffrf, {n: v[0] for n, v in mk.items()},
+                                     {n: v[1] for n, v in mk.items()}, {n: v[0] for n, v in pk.items()},
+                                     {n: v[1] for n, v in pk.items()}, False, timings)
 
 
 def _from_arrays(geometry, settings, d, names) -> ReducedCrankshaft:
