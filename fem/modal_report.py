@@ -32,11 +32,12 @@ from fem.beam_reference import timoshenko_reference
 from fem.export import write_vtu
 from fem.geometry import ShaftGeometry
 from fem.mesh import SolidMesh
-from fem.modal import campbell, classify_modes, free_modes, supported_modes
+from fem.modal import campbell, classify_modes
+from fem.modal_full import full_fe_key, full_fe_results, static_master_displacement
 from fem.modal_pairing import Comparison, compare
 from fem.modal_report_figures import markdown_section, plot_campbell, plot_frequencies, plot_mac, plot_mode_shapes
-from fem.modal_supports import SeatSupport, cb_supported_modes, n_rigid_modes, seat_nodes, support_matrices
-from fem.reduction import craig_bampton, node_dofs, rbe2_constraint_basis, rigid_body_inertia, rigid_map
+from fem.modal_supports import SeatSupport, cb_supported_modes, seat_nodes
+from fem.reduction import craig_bampton, node_dofs, rigid_body_inertia, rigid_map
 
 CASES = ("free", "rbe2", "cb", "springs", "fixed", "cb_springs")
 CASE_TITLES = {
@@ -104,24 +105,17 @@ class ModeSet:
         return np.flatnonzero(self.frequencies <= f_max)
 
 
-def static_check(K, nodes, interfaces, model, seat: str, force: float) -> dict:
+def static_check(K, nodes, interfaces, model, seat: str, force: float, master_fe=None) -> dict:
     """Reference interface clamped, radial force F_x on the master of `seat`:
-    full FE with RBE2 interfaces vs the CB model (statically exact for master loads)."""
-    import scipy.sparse.linalg as spla
-
+    full FE with RBE2 interfaces vs the CB model (statically exact for master loads);
+    master_fe: the full-FE master displacements if already known (fem.modal_full)."""
     names = [n for n, _ in interfaces]
     if list(model.interface_names) != names or seat not in names[1:]:
         raise ValueError(f"static_check: seat '{seat}' must be one of the interfaces {names[1:]} (not the "
                          f"clamped reference), and the model's interfaces must be {names}")
     j = names.index(seat)
-    T = rbe2_constraint_basis(nodes, interfaces)
-    n_free = T.shape[1] - 6 * len(names)
-    keep = np.setdiff1d(np.arange(T.shape[1]), n_free + np.arange(6))
-    Kt = (T.T @ K @ T).tocsc()[keep][:, keep]
-    f = np.zeros(keep.size)
-    master = np.searchsorted(keep, n_free + 6 * j + np.arange(6))
-    f[master[0]] = force
-    u_fe = spla.splu(Kt.tocsc()).solve(f)[master]
+    u_fe = np.asarray(master_fe if master_fe is not None else
+                      static_master_displacement(K, nodes, interfaces, seat, force), dtype=float)
     # CB: the seat's 6 master motions per mode (rigid ring: exact least-squares fit of its nodes),
     # generalized force by virtual work, F delta u_x(master) = fg . delta q
 
@@ -133,16 +127,6 @@ def static_check(K, nodes, interfaces, model, seat: str, force: float) -> dict:
     return {"seat": seat, "clamped": names[0], "force": force, "master_fe": u_fe.tolist(), "master_cb": u_cb.tolist(),
             "deflection_fe": float(u_fe[0]), "deflection_cb": float(u_cb[0]),
             "rel_error": float(np.linalg.norm(u_cb - u_fe) / np.linalg.norm(u_fe))}
-
-
-def _covering(solve, n0: int, f_max: float, n_limit: int):
-    """Call solve(n) with n doubled until the highest frequency exceeds 1.2 f_max."""
-    n = n0
-    while True:
-        res = solve(n)
-        if res.frequencies[-1] > 1.2 * f_max or n >= n_limit:
-            return res
-        n = min(2 * n, n_limit)
 
 
 # ------------------------------------------------------------------ the report
@@ -263,7 +247,8 @@ def run_modal_report(name: str, mesh: SolidMesh, material, interfaces: Sequence[
                      supports: Sequence[SeatSupport], *, n_eigenmodes: int = 12, model=None, geometry=None,
                      settings: ModalReportSettings = ModalReportSettings(), speed_ratio: float = 1.0,
                      orders: Sequence[tuple[str, float]] = (), exact: Mapping[str, float] | None = None,
-                     K=None, M=None, progress: Callable[[str], None] | None = None) -> ModalReport:
+                     K=None, M=None, progress: Callable[[str], None] | None = None,
+                     cache: bool = False) -> ModalReport:
     """Run all cases of the module docstring for one body.
 
     interfaces: [(name, node indices)] exactly as for the reduction (first =
@@ -271,7 +256,8 @@ def run_modal_report(name: str, mesh: SolidMesh, material, interfaces: Sequence[
     CraigBamptonModel of the same mesh/interfaces (e.g. from the pipeline
     cache; None = reduce here with n_eigenmodes); geometry: a ShaftGeometry
     for the beam reference (optional); orders: Campbell excitation orders
-    per engine revolution, speed_ratio = body speed / engine speed.
+    per engine revolution, speed_ratio = body speed / engine speed; cache: load / store the
+    full-FE results in the reduction cache (fem.modal_full; the reduced side is always recomputed).
     """
 
     if not isinstance(mesh, SolidMesh):
@@ -311,19 +297,15 @@ def run_modal_report(name: str, mesh: SolidMesh, material, interfaces: Sequence[
 
     if K is None or M is None:
         K, M = step(f"assembled {mesh.n_dofs} DOF", lambda: assemble(mesh, material))
-    limit = max(st.n_modes, K.shape[0] // 3 - 8)
 
     def typed(key, f, X, rigid=0):
         return ModeSet(key, f, classify_modes(nodes, X, 2, M=M), X, rigid)
 
-    cases = {}
-    r = step("free-free modes", lambda: _covering(lambda n: free_modes(K, M, n), st.n_modes, f_max, limit))
-    cases["free"] = typed("free", r.frequencies, r.shapes)
-    T = rbe2_constraint_basis(nodes, interfaces)
-    Kt, Mt = (T.T @ K @ T).tocsr(), (T.T @ M @ T).tocsr()
-    r = step("free-free modes with RBE2 interfaces",
-             lambda: _covering(lambda n: free_modes(Kt, Mt, n), st.n_modes, f_max, limit))
-    cases["rbe2"] = typed("rbe2", r.frequencies, T @ r.shapes)
+    key = full_fe_key(mesh, material, interfaces, supports, st, seat) if cache else None
+    full, master_fe, hit = full_fe_results(K, M, nodes, interfaces, supports, st, seat, step, key)
+    if hit:
+        say(f"{name}: full-FE modes and static check from the cache")
+    cases = {c: typed(c, *full[c]) for c in ("free", "rbe2")}
     if model is None:
         model = step(f"Craig-Bampton reduction ({n_eigenmodes} eigenmodes)",
                      lambda: craig_bampton(K, M, nodes, interfaces, n_eigenmodes))
@@ -332,13 +314,7 @@ def run_modal_report(name: str, mesh: SolidMesh, material, interfaces: Sequence[
         raise ValueError(f"'{name}': the reduced model does not belong to this mesh and interface list")
     f, X = model.free_modes()
     cases["cb"] = typed("cb", f, X)
-    nr = n_rigid_modes(nodes, interfaces, supports)
-    for key, sup in (("springs", supports), ("fixed", tuple(s.rigid() for s in supports))):
-        Ks, Tc = support_matrices(K.shape[0], interfaces, sup)
-        Kc, Mc = (Tc.T @ (K + Ks) @ Tc).tocsr(), (Tc.T @ M @ Tc).tocsr()
-        r = step(f"modes {CASE_TITLES[key].split(',')[0]}", lambda: _covering(
-            lambda n: supported_modes(Kc, Mc, n, [], n_rigid=nr), st.n_modes, f_max, limit))
-        cases[key] = typed(key, r.frequencies, Tc @ r.shapes, nr)
+    cases.update({c: typed(c, *full[c]) for c in ("springs", "fixed")})
     f, X, nrc = cb_supported_modes(model, interfaces, supports)
     cases["cb_springs"] = typed("cb_springs", f, X, nrc)
     comps = {"cb_vs_rbe2": compare(cases["rbe2"], cases["cb"], M, f_max, st.degenerate_rtol),
@@ -346,7 +322,7 @@ def run_modal_report(name: str, mesh: SolidMesh, material, interfaces: Sequence[
              "cb_springs_vs_springs": compare(cases["springs"], cases["cb_springs"], M, f_max, st.degenerate_rtol)}
     static = None
     if seat is not None:
-        static = step("static check", lambda: static_check(K, nodes, interfaces, model, seat, st.static_force))
+        static = static_check(K, nodes, interfaces, model, seat, st.static_force, master_fe)
     mass, com, J0 = rigid_body_inertia(M, nodes)
     Jc = J0 - mass * (np.dot(com, com) * np.eye(3) - np.outer(com, com))
     beam = step("beam reference", lambda: timoshenko_reference(geometry, supports, f_max)) \

@@ -5,6 +5,7 @@ Fast tests run a small stepped shaft (coarse hex8 mesh, ~1400 DOF) and, for
 the CLI, the default train's input shaft on a coarse mesh. The slow test runs
 the verification of the default train's shafts at the default [fe] settings.
 """
+from dataclasses import replace
 import json
 import math
 from pathlib import Path
@@ -300,3 +301,36 @@ def test_cli_crankshaft_reports_the_engine_model(tmp_path, monkeypatch):
     assert d["f_max"] == pytest.approx(1.5 * 24 * 2000 / 60)
     assert d["mass"] == pytest.approx(d["exact"]["mass"], rel=0.01)
     assert d["comparisons"]["cb_vs_rbe2"]["pairs"]
+
+
+def test_full_fe_results_are_cached_and_keyed_on_their_inputs(small, tmp_path, monkeypatch):
+    """Reference: the uncached report of the fixture. A cached rerun gives the same
+    frequencies, shapes and static deflection without solving (the solvers are replaced by
+    a stub that fails); a changed support or interface set is a new key (solved again)."""
+    import fem.modal_full as modal_full
+
+    mesh, K, M, ifs, ref = small
+    monkeypatch.setenv("POWERTRAIN_CACHE", str(tmp_path))
+    args = ("small", mesh, GEOM.material, ifs)
+    kw = dict(n_eigenmodes=N_EIGEN, geometry=GEOM, settings=SETTINGS, orders=[("mesh", 33.0)], K=K, M=M, cache=True)
+    first = run_modal_report(*args, SUPPORTS, **kw)
+    assert len(list((tmp_path / "modal").glob("*.npz"))) == 1
+
+    def no_solve(*a, **k):
+        raise AssertionError("full-FE solve although cached")
+
+    monkeypatch.setattr(modal_full, "free_modes", no_solve)
+    monkeypatch.setattr(modal_full, "supported_modes", no_solve)
+    monkeypatch.setattr(modal_full, "static_master_displacement", no_solve)
+    again = run_modal_report(*args, SUPPORTS, **kw)
+    for rep in (first, again):
+        for c in ("free", "rbe2", "springs", "fixed", "cb", "cb_springs"):
+            np.testing.assert_array_equal(rep.cases[c].frequencies, ref.cases[c].frequencies)
+            np.testing.assert_array_equal(rep.cases[c].shapes, ref.cases[c].shapes)
+        assert rep.static == ref.static
+        np.testing.assert_array_equal(rep.comparisons["cb_vs_rbe2"].error, ref.comparisons["cb_vs_rbe2"].error)
+    other = (SeatSupport("B1", (3e8, 2e8), 1e8, 0.3), SeatSupport("B2", (3e8, 2.5e8), 0.0, 1.0))
+    with pytest.raises(AssertionError, match="although cached"):
+        run_modal_report(*args, other, **kw)
+    with pytest.raises(AssertionError, match="although cached"):
+        run_modal_report(*args, SUPPORTS, **{**kw, "settings": replace(SETTINGS, f_max=11000.0)})
