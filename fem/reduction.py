@@ -205,6 +205,16 @@ def _check_components(components, n_interfaces: int) -> list[tuple[int, ...]]:
     return comps
 
 
+def check_reduction_input(K, M, nodes: np.ndarray, interfaces, components) -> list[tuple[int, ...]]:
+    """Check K, M (3N x 3N), the interfaces (disjoint, >= 3 nodes each) and the boundary
+    components; returns the components of interfaces 2..n (sorted, default all six)."""
+    N = len(nodes)
+    if K.shape != (3 * N, 3 * N) or M.shape != K.shape:
+        raise ValueError(f"K and M must be (3N, 3N) = ({3 * N}, {3 * N}), got {K.shape} and {M.shape}")
+    _check_interfaces(N, interfaces)
+    return _check_components(components, len(interfaces))
+
+
 def craig_bampton(K: sp.spmatrix, M: sp.spmatrix, nodes: np.ndarray,
                   interfaces: Sequence[tuple[str, np.ndarray]], n_eigenmodes: int,
                   components: Sequence[Sequence[int]] | None = None) -> CraigBamptonModel:
@@ -226,19 +236,13 @@ def craig_bampton(K: sp.spmatrix, M: sp.spmatrix, nodes: np.ndarray,
     ascending within an interface), then eigenmodes in ascending frequency.
     """
     nodes = np.asarray(nodes, float)
-    N = len(nodes)
-    if K.shape != (3 * N, 3 * N) or M.shape != K.shape:
-        raise ValueError(f"K and M must be (3N, 3N) = ({3 * N}, {3 * N}), got {K.shape} and {M.shape}")
     if not (isinstance(n_eigenmodes, (int, np.integer)) and n_eigenmodes >= 0):
         raise ValueError(f"n_eigenmodes must be an integer >= 0, got {n_eigenmodes!r}")
     if n_eigenmodes == 0 and len(interfaces) < 2:
         raise ValueError("a reduced body needs at least one mode: use n_eigenmodes >= 1 or two interfaces")
-    _check_interfaces(N, interfaces)
-    comps = _check_components(components, len(interfaces))
+    comps = check_reduction_input(K, M, nodes, interfaces, components)
 
-    names = tuple(n for n, _ in interfaces)
     idx_list = tuple(np.asarray(i, dtype=np.int64) for _, i in interfaces)
-    centers = np.array([nodes[i].mean(axis=0) for i in idx_list])
     # u = T [u_free; q_masters]: every interface a rigid ring with 6 masters at its centroid
     T = rbe2_constraint_basis(nodes, interfaces)
     n_free = T.shape[1] - 6 * len(idx_list)
@@ -271,8 +275,15 @@ def craig_bampton(K: sp.spmatrix, M: sp.spmatrix, nodes: np.ndarray,
         phi /= np.sqrt(np.einsum("ij,ij->j", phi, Mii @ phi))  # mass-normalized
         Pt[i_dofs, b.size:] = phi
         freqs = np.sqrt(np.abs(w2)) / (2 * np.pi)
-    Psi = np.asarray(T @ Pt)
+    return reduced_model(K, M, nodes, interfaces, np.asarray(T @ Pt), int(b.size), freqs, comps)
 
+
+def reduced_model(K, M, nodes: np.ndarray, interfaces: Sequence[tuple[str, np.ndarray]], Psi: np.ndarray,
+                  n_static: int, frequencies: np.ndarray, components) -> CraigBamptonModel:
+    """The CraigBamptonModel of the basis Psi (3N, m): its first n_static columns static modes,
+    the others eigenmodes of the given `frequencies` [Hz]; reduced matrices, mass properties
+    and the free-basis matrices from K, M."""
+    idx_list = tuple(np.asarray(i, dtype=np.int64) for _, i in interfaces)
     KPsi, MPsi = K @ Psi, M @ Psi
     R = rigid_body_modes(nodes)
     B = np.hstack([R, Psi])
@@ -280,12 +291,13 @@ def craig_bampton(K: sp.spmatrix, M: sp.spmatrix, nodes: np.ndarray,
     mass, com, J = rigid_body_inertia(M, nodes)
     sym = lambda A: 0.5 * (A + A.T)  # noqa: E731
     return CraigBamptonModel(
-        nodes=_ro(nodes), mode_basis=_ro(Psi), interface_names=names, interface_nodes=tuple(_ro(i) for i in idx_list),
-        interface_centers=_ro(centers), n_static=int(b.size), n_eigen=int(n_eigenmodes),
-        fixed_interface_frequencies=_ro(freqs), stiffness_reduced=_ro(sym(Psi.T @ KPsi)),
-        mass_reduced=_ro(sym(Psi.T @ MPsi)), mass=mass, center_of_mass=_ro(com), inertia=_ro(J),
-        free_basis_stiffness=_ro(sym(Kf)), free_basis_mass=_ro(sym(Mf)),
-        boundary_components=tuple(comps),
+        nodes=_ro(nodes), mode_basis=_ro(Psi), interface_names=tuple(n for n, _ in interfaces),
+        interface_nodes=tuple(_ro(i) for i in idx_list),
+        interface_centers=_ro(np.array([nodes[i].mean(axis=0) for i in idx_list])), n_static=int(n_static),
+        n_eigen=int(Psi.shape[1] - n_static), fixed_interface_frequencies=_ro(frequencies),
+        stiffness_reduced=_ro(sym(Psi.T @ KPsi)), mass_reduced=_ro(sym(Psi.T @ MPsi)), mass=mass,
+        center_of_mass=_ro(com), inertia=_ro(J), free_basis_stiffness=_ro(sym(Kf)), free_basis_mass=_ro(sym(Mf)),
+        boundary_components=tuple(components),
     )
 
 

@@ -1,6 +1,6 @@
 """Modal analysis report of the train's shafts (and the crankshaft).
 
-Per shaft: mass and inertia, free-free modes without and with the RBE2
+Per shaft and for the crankshaft (default; --no-crankshaft skips it): mass and inertia, free-free modes without and with the RBE2
 interfaces of the reduction, the Craig-Bampton reduced modes (the cached
 reduced model of the train's [fe] settings) with their error and MAC against
 the full FE model with the same interfaces, modes on the bearings (ball
@@ -8,7 +8,9 @@ bearing tangent stiffness at the mean operating-point load, or a nominal
 load) and on rigid bearings, the 1D Timoshenko reference, a Campbell diagram
 over engine speed with the engine and gear-mesh orders, mode-shape and MAC
 figures and a VTU file for ParaView. Written to DIR (default results/modal):
-report.md, <body>.json, <body>_*.png, <body>.vtu. See docs/modal_report.md.
+report.md, <body>.json, <body>_*.png, <body>.vtu. The full-FE results of each body are cached
+with the reduced models (fem.modal_full): a second report of the same train takes seconds per
+body. See docs/modal_report.md.
 """
 from __future__ import annotations
 
@@ -23,7 +25,7 @@ from exudyn_model.cli.common import add_train_arguments, fail, load_train_argume
 from exudyn_model.config import parts as tp
 from exudyn_model.config.operating_point import operating_point
 from exudyn_model.config.run_limits import check_crank_element_size, check_option, check_out_dir
-from exudyn_model.engine.crankshaft import CrankshaftReductionSettings, reduce_crankshaft
+from exudyn_model.engine.crankshaft import CrankshaftReductionSettings, interface_names, reduce_crankshaft
 from exudyn_model.physics.bearing_dynamics import BearingDynamics
 from exudyn_model.physics.slide_bearing import SlideBearingParams, dynamic_coefficients, isotropic_coefficients
 from exudyn_model.shafts.reduce import reduce_train_shaft
@@ -81,20 +83,17 @@ def crankshaft_case(train, main_load: float, say, element_size: float | None = N
     the train's crankshaft; interfaces in the order of exudyn_model.engine.crankshaft:
     flange (reference), main1..5, pin1..4; main bearings as isotropic slide-bearing
     springs. The reduced model is the one the multibody engine uses
-    (exudyn_model.engine.crankshaft.reduce_crankshaft, cached: "radial" boundary
-    masters and its own eigenmode count)."""
-
+    (exudyn_model.engine.crankshaft.reduce_crankshaft with its default settings, cached)."""
 
     geom = tp.crankshaft_geometry(train)
     t0 = time.perf_counter()
     st = CrankshaftReductionSettings()
-    red = reduce_crankshaft(geom, st if element_size is None else replace(st, element_size=element_size),
-                            progress=say)
+    st = st if element_size is None else replace(st, element_size=element_size)
+    red = reduce_crankshaft(geom, st, progress=say)
     mesh = red.mesh
     say(f"crankshaft: {mesh.n_nodes} nodes, {mesh.n_elements} {mesh.element_type}, {red.model.n_modes} modes "
         f"({'from the cache' if red.from_cache else 'computed'}, {time.perf_counter() - t0:.1f} s)")
-    names = ["flange"] + [f"main{i}" for i in range(1, 6)] + [f"pin{i}" for i in range(1, 5)]
-    interfaces = [(n, mesh.node_set(n)) for n in names]
+    interfaces = [(n, mesh.node_set(n)) for n in interface_names(st, len(geom.throw_angles))]
     sb = SlideBearingParams(diameter=geom.main_journal_diameter, length=geom.main_journal_length)
     k, _ = isotropic_coefficients(dynamic_coefficients(sb, main_load, tp.engine_params(train).speed))
     supports = [SeatSupport(f"main{i}", (float(k), float(k))) for i in range(1, 6)]
@@ -135,8 +134,11 @@ def main(argv=None) -> int:
                     help="'operating' (mean operating-point loads, default) or a nominal radial load in N")
     ap.add_argument("--f-max", type=float, default=5000.0,
                     help="highest frequency of interest [Hz], 50 to 20000 (default: %(default)s)")
-    ap.add_argument("--crankshaft", action="store_true",
-                    help="also analyse the crankshaft (gmsh tet10 mesh, large: minutes; see docs/modal_report.md)")
+    ap.add_argument("--no-crankshaft", dest="crankshaft", action="store_false",
+                    help="skip the crankshaft (analysed by default: gmsh tet10 mesh, minutes the first time, "
+                         "then cached; see docs/modal_report.md)")
+    ap.add_argument("--crankshaft", dest="crankshaft", action="store_true",
+                    help="analyse the crankshaft (the default; kept for older command lines)")
     ap.add_argument("--crank-element-size", type=float, default=None,
                     help="crankshaft element size [m], 0.016 to crankpin diameter / 2 (default: the mesher's "
                          "default)")
@@ -193,7 +195,7 @@ def main(argv=None) -> int:
         rep = run_modal_report(name, rs.mesh, geom.material, interface_sets(geom, rs.mesh, rs.settings.interface),
                                ball_bearing_supports(train, name, loads, speeds), model=rs.model, geometry=geom,
                                settings=settings, speed_ratio=abs(ratios[name]),
-                               orders=shaft_orders(train, name, ratios), progress=say)
+                               orders=shaft_orders(train, name, ratios), progress=say, cache=True)
         t0 = time.perf_counter()
         md.append(rep.markdown(write_body(rep, out)))
         say(f"{name}: JSON, figures and VTU written ({time.perf_counter() - t0:.1f} s)")
@@ -205,14 +207,15 @@ def main(argv=None) -> int:
             f_crank = 1.5 * CRANK_HIGHEST_ORDER * tp.engine_params(train).speed / (2 * math.pi)
             rep = run_modal_report("crankshaft", mesh, geom.material, ifs, sup, model=cb,
                                    settings=replace(settings, f_max=f_crank), speed_ratio=1.0, exact=exact,
-                                   progress=say, orders=[(f"engine order {o:g}", o) for o in CRANK_ORDERS])
+                                   progress=say, orders=[(f"engine order {o:g}", o) for o in CRANK_ORDERS],
+                                   cache=True)
             md.append(rep.markdown(write_body(rep, out)))
             summary.append(rep)
         except Exception as e:  # noqa: BLE001 - the crankshaft is reported as open, the shafts stay valid
             say(f"crankshaft not analysed after {time.perf_counter() - t0:.1f} s: {type(e).__name__}: {e}")
             md += ["## crankshaft", "", f"Not analysed: {type(e).__name__}: {e}", ""]
     else:
-        md += ["## crankshaft", "", "Not part of this run (use `--crankshaft`; docs/modal_report.md gives its "
+        md += ["## crankshaft", "", "Not part of this run (`--no-crankshaft`; docs/modal_report.md gives its "
                "status).", ""]
     (out / "report.md").write_text("\n".join(md), encoding="utf-8")
     for rep in summary:

@@ -22,6 +22,13 @@ rod forces lie in the engine plane (x, y). This cuts the static modes from 54
 to 18 (4 pins) and the FFRF cost, which grows about with the square of the
 number of modes (shared/design/exudyn-notes.md, sec. 3.2).
 
+Modes after the static ones (``modes``). "free" (default): the ``n_eigenmodes`` lowest
+free-free modes of the full FE model with the same RBE2 rings (``fem.free_mode_reduction``,
+from the one factorization the static modes need): their frequencies are reproduced exactly,
+the 10 default ones reach 1436 Hz, above 1.5 x engine order 24 at 2000 r/min (1200 Hz). With
+"fixed-interface" (classic Craig-Bampton, before REDUCTION_VERSION 4) the radial boundary left
+the free-free modes at 834-1148 Hz 1.2-2.0 % high (docs/crankshaft.md, "Reduction accuracy").
+
 Floating frame (``frame``): "mean_axis" (default) projects the rigid-body
 content out of every mode, Psi_m = Psi - Phi (Phi^T M Phi)^-1 Phi^T M Psi
 (Buckens / Tisserand mean-axis conditions; Canavin & Likins 1977, J.
@@ -58,14 +65,16 @@ from fem import cache
 from fem.assembly import assemble
 from fem.crankshaft_mesh import mesh_crankshaft
 from fem.ffrf_terms import ffrf_terms
+from fem.free_mode_reduction import static_and_free_modes
 from fem.mesh import SolidMesh
 from fem.reduction import CraigBamptonModel, craig_bampton
 from fem.threads import reduction_threads
 
-REDUCTION_VERSION = 3
+REDUCTION_VERSION = 4  # 4: settings.modes, "free" (static + free-free RBE2 modes) the default
 FRAMES = ("mean_axis", "interface")
 PIN_INTERFACES = ("pin", "rod_planes")
 BOUNDARIES = ("radial", "full")
+MODES = ("free", "fixed-interface")
 RADIAL = (0, 1)   # master components u_x, u_y
 
 
@@ -75,7 +84,11 @@ class CrankshaftReductionSettings:
 
     element_size   gmsh maximum element size [m] (fem.crankshaft_mesh), > 0
     order          2 (tet10, default) or 1 (tet4)
-    n_eigenmodes   fixed-interface eigenmodes kept [-], >= 1
+    n_eigenmodes   eigenmodes kept after the static modes [-], >= 1 (default 10: the free-free modes
+                   up to 1436 Hz of the default crankshaft, above 1.5 x engine order 24 at 2000 r/min)
+    modes          "free" (default: the lowest free-free modes of the full FE model with the RBE2
+                   rings, fem.free_mode_reduction; exact frequencies up to the last kept mode) or
+                   "fixed-interface" (classic Craig-Bampton, fem.reduction.craig_bampton)
     pin_interfaces "pin" (one ring per crankpin, default) or "rod_planes" (one per rod)
     boundary       "radial" (u_x, u_y masters at journals and pins, default) or "full" (6)
     frame          FFRF floating frame: "mean_axis" (default) or "interface" (the flange)
@@ -83,7 +96,8 @@ class CrankshaftReductionSettings:
 
     element_size: float = 0.032  # the converged default of fem.crankshaft_mesh (58k nodes; docs/crankshaft.md)
     order: int = 2
-    n_eigenmodes: int = 8
+    n_eigenmodes: int = 10
+    modes: str = "free"
     pin_interfaces: str = "pin"
     boundary: str = "radial"
     frame: str = "mean_axis"
@@ -96,6 +110,8 @@ class CrankshaftReductionSettings:
             raise ValueError(f"order must be 1 (tet4) or 2 (tet10), got {self.order!r}")
         if isinstance(self.n_eigenmodes, bool) or not isinstance(self.n_eigenmodes, int) or self.n_eigenmodes < 1:
             raise ValueError(f"n_eigenmodes must be an integer >= 1, got {self.n_eigenmodes!r}")
+        if self.modes not in MODES:
+            raise ValueError(f"modes must be one of {MODES}, got {self.modes!r}")
         if self.pin_interfaces not in PIN_INTERFACES:
             raise ValueError(f"pin_interfaces must be one of {PIN_INTERFACES}, got {self.pin_interfaces!r}")
         if self.boundary not in BOUNDARIES:
@@ -217,7 +233,8 @@ def _compute(geometry, settings, names, say):
     t0 = time.perf_counter()
     interfaces = [(n, mesh.node_set(n)) for n in names]
     comps = [RADIAL if settings.boundary == "radial" else tuple(range(6))] * (len(names) - 1)
-    cb = craig_bampton(K, M, mesh.nodes, interfaces, settings.n_eigenmodes, comps)
+    reduce = static_and_free_modes if settings.modes == "free" else craig_bampton
+    cb = reduce(K, M, mesh.nodes, interfaces, settings.n_eigenmodes, comps)
     timings["reduction"] = time.perf_counter() - t0
     t0 = time.perf_counter()
     Psi = cb.mode_basis if settings.frame == "interface" else mean_axis_basis(mesh.nodes, M, cb.mode_basis)

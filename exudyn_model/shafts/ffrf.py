@@ -16,9 +16,9 @@ from __future__ import annotations
 
 from exudyn.FEM import ObjectFFRFreducedOrderInterface
 import numpy as np
-import scipy.sparse as sp
 
 from fem.assembly import assemble_mass
+from fem.ffrf_terms import ffrf_terms
 from fem.pipeline import ReducedShaft
 from fem.reduction import rigid_body_modes
 
@@ -66,13 +66,13 @@ def mean_axis_basis(nodes: np.ndarray, M, Psi: np.ndarray) -> np.ndarray:
 
 def exudyn_arrays(nodes, K, M, Psi, stiffness_reduced=None) -> dict[str, np.ndarray]:
     """Exudyn's FFRF reduced-order precomputations for the basis Psi (3N x m); K None:
-    a given reduced stiffness ``stiffness_reduced`` = Psi^T K Psi is used instead."""
-    if K is None:
-        K = sp.csr_matrix(M.shape)
-    d = ObjectFFRFreducedOrderInterface(FEMData(nodes, K, M, Psi)).GetDictionary()
+    a given reduced stiffness ``stiffness_reduced`` = Psi^T K Psi is used instead. Computed by
+    fem.ffrf_terms (the same arrays as ObjectFFRFreducedOrderInterface(FEMData(...)), vectorized;
+    Exudyn's per-node Python loops took seconds per shaft, docs/performance.md)."""
+    if stiffness_reduced is None and K is None:
+        stiffness_reduced = np.zeros((np.shape(Psi)[1],) * 2)
+    d = ffrf_terms(nodes, M, Psi, K if stiffness_reduced is None else None, stiffness_reduced)
     out = {k: np.asarray(d[k], dtype=float) for k in FFRF_ARRAYS}
-    if stiffness_reduced is not None:
-        out["stiffnessMatrixReduced"] = np.asarray(stiffness_reduced, float)
     out["infoList"] = np.asarray(d["infoList"], dtype=np.int64)
     out["totalMass"] = np.asarray(d["totalMass"], dtype=float)
     return out

@@ -232,7 +232,7 @@ def test_cli_end_to_end_writes_report(tmp_path, monkeypatch, capsys):
     monkeypatch.setenv("POWERTRAIN_CACHE", "off")
     out = tmp_path / "modal"
     rc = _cli().main(["--config", str(_coarse_config(tmp_path)), "--out", str(out), "--shafts", "input",
-                      "--bearing-load", "10000"])
+                      "--bearing-load", "10000", "--no-crankshaft"])
     assert rc == 0
     for f in ("report.md", "input.json", "input.vtu", "input_modes.png", "input_campbell.png", "input_mac.png",
               "input_frequencies.png"):
