@@ -1,6 +1,7 @@
 """Modal analysis report of the train's shafts (and the crankshaft).
 
-Per shaft and for the crankshaft (default; --no-crankshaft skips it): mass and inertia, free-free modes without and with the RBE2
+Per shaft and for the crankshaft (default; --no-crankshaft skips it): mass and inertia,
+free-free modes without and with the RBE2
 interfaces of the reduction, the Craig-Bampton reduced modes (the cached
 reduced model of the train's [fe] settings) with their error and MAC against
 the full FE model with the same interfaces, modes on the bearings (ball

@@ -111,7 +111,8 @@ def main(argv=None) -> int:
     ap.add_argument("--element-size", type=float, default=None,
                     help="crankshaft FE element size [m], 0.016 to crankpin diameter / 2 (default: 0.032)")
     ap.add_argument("--eigenmodes", type=int, default=None,
-                    help="fixed-interface eigenmodes of the crankshaft, 1 to 200 (default: 8)")
+                    help="eigenmodes of the crankshaft after its static modes (free-free modes), 1 to 200 "
+                         "(default: 10)")
     ap.add_argument("--no-figures", action="store_true")
     a = ap.parse_args(argv)
     import dataclasses

@@ -33,7 +33,7 @@ OPTION_RANGES = {
     "--backlash": (0.0, 5e-3, "m", "normal backlash (7GJ: 2.48e-4 m)"),
     "--f-max": (50.0, 20000.0, "Hz", "highest frequency of the modal comparison"),
     "--bearing-load": (1.0, 1e6, "N", "nominal radial bearing load"),
-    "--eigenmodes": (1, 200, "", "fixed-interface eigenmodes of the crankshaft (default 8)"),
+    "--eigenmodes": (1, 200, "", "eigenmodes of the crankshaft after its static modes (default 10)"),
 }
 
 

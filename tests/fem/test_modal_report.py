@@ -286,21 +286,30 @@ def test_default_train_reduction_meets_the_verification(name):
 
 
 @pytest.mark.slow
-def test_cli_crankshaft_reports_the_engine_model(tmp_path, monkeypatch):
-    """--crankshaft on a coarse crankshaft (50 mm elements): the report analyses the
+def test_cli_crankshaft_reports_the_engine_model(tmp_path, monkeypatch, capsys):
+    """The crankshaft (by default) on a coarse mesh (50 mm elements): the report analyses the
     reduced model the multibody engine uses (exudyn_model.engine.crankshaft: radial
-    boundary, 8 eigenmodes = 18 static + 8 modes) up to 1.5 x engine order 24, and its
-    mass equals the analytic primitives (1 %)."""
+    boundary, 18 static + 10 free-free modes) up to 1.5 x engine order 24, within 1 % of the
+    full FE model there, and its mass equals the analytic primitives (1 %). A second run loads
+    the full-FE results from the cache; --no-crankshaft leaves the crankshaft out."""
     monkeypatch.setenv("POWERTRAIN_CACHE", str(tmp_path / "cache"))
     out = tmp_path / "modal"
     rc = _cli().main(["--config", str(_coarse_config(tmp_path)), "--out", str(out), "--shafts", "input",
-                      "--bearing-load", "10000", "--crankshaft", "--crank-element-size", "0.05"])
+                      "--bearing-load", "10000", "--crank-element-size", "0.05"])
     assert rc == 0
     d = json.loads((out / "crankshaft.json").read_text())
-    assert d["n_static_modes"] == 18 and d["n_eigenmodes"] == 8
+    assert d["n_static_modes"] == 18 and d["n_eigenmodes"] == 10
     assert d["f_max"] == pytest.approx(1.5 * 24 * 2000 / 60)
     assert d["mass"] == pytest.approx(d["exact"]["mass"], rel=0.01)
-    assert d["comparisons"]["cb_vs_rbe2"]["pairs"]
+    assert d["comparisons"]["cb_vs_rbe2"]["pairs"] and d["comparisons"]["cb_vs_rbe2"]["max_abs_error"] < 0.01
+    capsys.readouterr()
+    assert _cli().main(["--config", str(_coarse_config(tmp_path)), "--out", str(out), "--shafts", "input",
+                        "--bearing-load", "10000", "--crank-element-size", "0.05"]) == 0
+    assert "crankshaft: full-FE modes and static check from the cache" in capsys.readouterr().out
+    assert json.loads((out / "crankshaft.json").read_text())["comparisons"] == d["comparisons"]
+    assert _cli().main(["--config", str(_coarse_config(tmp_path)), "--out", str(tmp_path / "m2"), "--shafts",
+                        "input", "--bearing-load", "10000", "--no-crankshaft"]) == 0
+    assert not (tmp_path / "m2" / "crankshaft.json").exists()
 
 
 def test_full_fe_results_are_cached_and_keyed_on_their_inputs(small, tmp_path, monkeypatch):
