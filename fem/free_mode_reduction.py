@@ -37,9 +37,25 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from fem.reduction import (CraigBamptonModel, check_reduction_input, rbe2_constraint_basis, reduced_model,
-                           rigid_body_modes)
+from fem.reduction import (CraigBamptonModel, check_reduction_input, node_dofs, rbe2_constraint_basis,
+                           reduced_model, rigid_body_modes, rigid_map)
 from fem.sparse_solve import factorize
+
+
+def rigid_modes_rbe2(nodes: np.ndarray, interfaces) -> np.ndarray:
+    """(n_t, 6) rigid-body modes about the origin in the coordinates of
+    ``fem.reduction.rbe2_constraint_basis`` (free DOFs ascending, then per interface the master
+    translation at its centroid and the rotation), so that T R_t = R exactly."""
+    N = len(nodes)
+    is_b = np.zeros(3 * N, dtype=bool)
+    for _, idx in interfaces:
+        is_b[node_dofs(np.asarray(idx, dtype=np.int64))] = True
+    R = rigid_body_modes(nodes)
+    rows = [R[np.flatnonzero(~is_b)]]
+    for _, idx in interfaces:
+        c = nodes[np.asarray(idx, dtype=np.int64)].mean(axis=0)
+        rows += [rigid_map(c[None, :], np.zeros(3)), np.hstack([np.zeros((3, 3)), np.eye(3)])]
+    return np.vstack(rows)
 
 
 def static_and_free_modes(K, M, nodes: np.ndarray, interfaces: Sequence[tuple[str, np.ndarray]], n_free_modes: int,
@@ -74,8 +90,7 @@ def static_and_free_modes(K, M, nodes: np.ndarray, interfaces: Sequence[tuple[st
         E[b, np.arange(b.size)] = 1.0
         A = clamped(E)
         S = A @ np.linalg.inv(A[b])                    # unit motion of one boundary master, the others 0
-    # rigid-body modes in the RBE2 coordinates (T R_t = R exactly; T^T T is block diagonal)
-    R_t = spla.splu((T.T @ T).tocsc()).solve(np.asarray(T.T @ rigid_body_modes(nodes)))
+    R_t = rigid_modes_rbe2(nodes, interfaces)
     MR = Mt @ R_t
     G_inv = np.linalg.inv(R_t.T @ MR)
 

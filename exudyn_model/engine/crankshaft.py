@@ -25,7 +25,7 @@ number of modes (shared/design/exudyn-notes.md, sec. 3.2).
 Modes after the static ones (``modes``). "free" (default): the ``n_eigenmodes`` lowest
 free-free modes of the full FE model with the same RBE2 rings (``fem.free_mode_reduction``,
 from the one factorization the static modes need): their frequencies are reproduced exactly,
-the 10 default ones reach 1436 Hz, above 1.5 x engine order 24 at 2000 r/min (1200 Hz). With
+the 10 default ones reach 1260 Hz, above 1.5 x engine order 24 at 2000 r/min (1200 Hz). With
 "fixed-interface" (classic Craig-Bampton, before REDUCTION_VERSION 4) the radial boundary left
 the free-free modes at 834-1148 Hz 1.2-2.0 % high (docs/crankshaft.md, "Reduction accuracy").
 
@@ -85,7 +85,7 @@ class CrankshaftReductionSettings:
     element_size   gmsh maximum element size [m] (fem.crankshaft_mesh), > 0
     order          2 (tet10, default) or 1 (tet4)
     n_eigenmodes   eigenmodes kept after the static modes [-], >= 1 (default 10: the free-free modes
-                   up to 1436 Hz of the default crankshaft, above 1.5 x engine order 24 at 2000 r/min)
+                   up to 1260 Hz of the default crankshaft, above 1.5 x engine order 24 at 2000 r/min)
     modes          "free" (default: the lowest free-free modes of the full FE model with the RBE2
                    rings, fem.free_mode_reduction; exact frequencies up to the last kept mode) or
                    "fixed-interface" (classic Craig-Bampton, fem.reduction.craig_bampton)

@@ -101,3 +101,12 @@ def test_bad_input(beam):
         static_and_free_modes(K, M, nodes, ifs, 2, [(0, 1)])
     with pytest.raises(ValueError, match="K and M"):
         static_and_free_modes(K[:-3, :-3], M, nodes, ifs, 2, RADIAL)
+
+
+def test_rigid_modes_in_rbe2_coordinates(beam):
+    """T R_t equals the rigid-body modes of the whole mesh (exactly, up to round-off)."""
+    from fem.free_mode_reduction import rigid_modes_rbe2
+    from fem.reduction import rigid_body_modes
+
+    _, _, nodes, ifs, T, _ = beam
+    np.testing.assert_allclose(T @ rigid_modes_rbe2(nodes, ifs), rigid_body_modes(nodes), rtol=0, atol=1e-14)
