@@ -7,7 +7,8 @@ shafts and the crankshaft) cold under 60 s in total, cached loads under 1 s in
 total, peak memory under 4 GB. Each shaft runs in a fresh process so that its
 peak resident memory is its own. Run by hand; prints, asserts nothing. The
 header names the sparse-solver backend (fem/sparse_solve.py; POWERTRAIN_SOLVER
-selects another) and the 1-minute load average before each phase: on the shared
+selects another), the BLAS thread count of the reductions (fem/threads.py) and the 1-minute
+load average before and after each phase: on the shared
 machine the wall times scale with the load; the CPU time (all threads of the
 job, time.process_time) is much less sensitive to it.
 """
@@ -71,15 +72,17 @@ def main(argv=None):
     from exudyn_model.config.params import load_train
 
     from fem.sparse_solve import backend
+    from fem.threads import blas_thread_limit
 
     names = [s.name for s in load_train(a.config).shafts]
-    print(f"sparse solver backend: {backend()}")
+    print(f"sparse solver backend: {backend()}; BLAS threads in the reductions: "
+          f"{blas_thread_limit() or 'library default'} (fem/threads.py, POWERTRAIN_BLAS_THREADS)")
     with tempfile.TemporaryDirectory() as cache_dir:
         for phase in ("cold", "cached"):
             load = os.getloadavg()[0]
             rows = [_run(_shaft_job, (a.config, n, cache_dir)) for n in names]
             rows.append(_run(_crank_job, (a.config, cache_dir)))
-            print(f"\n{phase} (load average before: {load:.2f}):")
+            print(f"\n{phase} (load average before: {load:.2f}, after: {os.getloadavg()[0]:.2f}):")
             print(f"{'shaft':14s} {'nodes':>7s} {'modes':>5s} {'wall s':>8s} {'cpu s':>8s} {'peak MiB':>9s}  steps")
             for r in rows:
                 steps = ", ".join(f"{k} {v:.2f}" for k, v in r["timings"].items())
