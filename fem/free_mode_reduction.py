@@ -101,9 +101,10 @@ def static_and_free_modes(K, M, nodes: np.ndarray, interfaces: Sequence[tuple[st
 
     op = spla.LinearOperator((n_t, n_t), matvec=relief, dtype=float)
     v0 = np.random.default_rng(11).standard_normal(n_t)  # fixed start: reproducible
-    nu_inv, X = spla.eigsh(Kt, k=int(n_free_modes), M=Mt, sigma=0.0, which="LM", OPinv=op, v0=v0, tol=1e-10)
-    order = np.argsort(nu_inv)
-    w2, X = nu_inv[order], X[:, order]
+    # eigsh returns omega^2 = 1 / nu of the operator's eigenvalues nu (shift-invert about 0)
+    w2, X = spla.eigsh(Kt, k=int(n_free_modes), M=Mt, sigma=0.0, which="LM", OPinv=op, v0=v0, tol=1e-10)
+    order = np.argsort(w2)
+    w2, X = w2[order], X[:, order]
     freqs = np.sqrt(np.abs(w2)) / (2 * np.pi)
     # vanish on the reference ring: subtract the rigid motion that moves its masters like the mode
     X = X - R_t @ np.linalg.solve(R_t[ref], X[ref])
