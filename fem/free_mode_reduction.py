@@ -37,8 +37,8 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from fem.reduction import (CraigBamptonModel, check_reduction_input, node_dofs, rbe2_constraint_basis,
-                           reduced_model, rigid_body_modes, rigid_map)
+from fem.reduction import (CraigBamptonModel, check_reduction_input, node_dofs, rbe2_constraint_basis, reduced_model,
+                           rigid_body_modes, rigid_map)
 from fem.sparse_solve import factorize
 
 
