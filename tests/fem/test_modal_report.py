@@ -5,6 +5,7 @@ Fast tests run a small stepped shaft (coarse hex8 mesh, ~1400 DOF) and, for
 the CLI, the default train's input shaft on a coarse mesh. The slow test runs
 the verification of the default train's shafts at the default [fe] settings.
 """
+from dataclasses import replace
 import json
 import math
 from pathlib import Path
@@ -231,7 +232,7 @@ def test_cli_end_to_end_writes_report(tmp_path, monkeypatch, capsys):
     monkeypatch.setenv("POWERTRAIN_CACHE", "off")
     out = tmp_path / "modal"
     rc = _cli().main(["--config", str(_coarse_config(tmp_path)), "--out", str(out), "--shafts", "input",
-                      "--bearing-load", "10000"])
+                      "--bearing-load", "10000", "--no-crankshaft"])
     assert rc == 0
     for f in ("report.md", "input.json", "input.vtu", "input_modes.png", "input_campbell.png", "input_mac.png",
               "input_frequencies.png"):
@@ -285,18 +286,60 @@ def test_default_train_reduction_meets_the_verification(name):
 
 
 @pytest.mark.slow
-def test_cli_crankshaft_reports_the_engine_model(tmp_path, monkeypatch):
-    """--crankshaft on a coarse crankshaft (50 mm elements): the report analyses the
+def test_cli_crankshaft_reports_the_engine_model(tmp_path, monkeypatch, capsys):
+    """The crankshaft (by default) on a coarse mesh (50 mm elements): the report analyses the
     reduced model the multibody engine uses (exudyn_model.engine.crankshaft: radial
-    boundary, 8 eigenmodes = 18 static + 8 modes) up to 1.5 x engine order 24, and its
-    mass equals the analytic primitives (1 %)."""
+    boundary, 18 static + 10 free-free modes) up to 1.5 x engine order 24, within 1 % of the
+    full FE model there, and its mass equals the analytic primitives (1 %). A second run loads
+    the full-FE results from the cache; --no-crankshaft leaves the crankshaft out."""
     monkeypatch.setenv("POWERTRAIN_CACHE", str(tmp_path / "cache"))
     out = tmp_path / "modal"
     rc = _cli().main(["--config", str(_coarse_config(tmp_path)), "--out", str(out), "--shafts", "input",
-                      "--bearing-load", "10000", "--crankshaft", "--crank-element-size", "0.05"])
+                      "--bearing-load", "10000", "--crank-element-size", "0.05"])
     assert rc == 0
     d = json.loads((out / "crankshaft.json").read_text())
-    assert d["n_static_modes"] == 18 and d["n_eigenmodes"] == 8
+    assert d["n_static_modes"] == 18 and d["n_eigenmodes"] == 10
     assert d["f_max"] == pytest.approx(1.5 * 24 * 2000 / 60)
     assert d["mass"] == pytest.approx(d["exact"]["mass"], rel=0.01)
-    assert d["comparisons"]["cb_vs_rbe2"]["pairs"]
+    assert d["comparisons"]["cb_vs_rbe2"]["pairs"] and d["comparisons"]["cb_vs_rbe2"]["max_abs_error"] < 0.01
+    capsys.readouterr()
+    assert _cli().main(["--config", str(_coarse_config(tmp_path)), "--out", str(out), "--shafts", "input",
+                        "--bearing-load", "10000", "--crank-element-size", "0.05"]) == 0
+    assert "crankshaft: full-FE modes and static check from the cache" in capsys.readouterr().out
+    assert json.loads((out / "crankshaft.json").read_text())["comparisons"] == d["comparisons"]
+    assert _cli().main(["--config", str(_coarse_config(tmp_path)), "--out", str(tmp_path / "m2"), "--shafts",
+                        "input", "--bearing-load", "10000", "--no-crankshaft"]) == 0
+    assert not (tmp_path / "m2" / "crankshaft.json").exists()
+
+
+def test_full_fe_results_are_cached_and_keyed_on_their_inputs(small, tmp_path, monkeypatch):
+    """Reference: the uncached report of the fixture. A cached rerun gives the same
+    frequencies, shapes and static deflection without solving (the solvers are replaced by
+    a stub that fails); a changed support or interface set is a new key (solved again)."""
+    import fem.modal_full as modal_full
+
+    mesh, K, M, ifs, ref = small
+    monkeypatch.setenv("POWERTRAIN_CACHE", str(tmp_path))
+    args = ("small", mesh, GEOM.material, ifs)
+    kw = dict(n_eigenmodes=N_EIGEN, geometry=GEOM, settings=SETTINGS, orders=[("mesh", 33.0)], K=K, M=M, cache=True)
+    first = run_modal_report(*args, SUPPORTS, **kw)
+    assert len(list((tmp_path / "modal").glob("*.npz"))) == 1
+
+    def no_solve(*a, **k):
+        raise AssertionError("full-FE solve although cached")
+
+    monkeypatch.setattr(modal_full, "free_modes", no_solve)
+    monkeypatch.setattr(modal_full, "supported_modes", no_solve)
+    monkeypatch.setattr(modal_full, "static_master_displacement", no_solve)
+    again = run_modal_report(*args, SUPPORTS, **kw)
+    for rep in (first, again):
+        for c in ("free", "rbe2", "springs", "fixed", "cb", "cb_springs"):
+            np.testing.assert_array_equal(rep.cases[c].frequencies, ref.cases[c].frequencies)
+            np.testing.assert_array_equal(rep.cases[c].shapes, ref.cases[c].shapes)
+        assert rep.static == ref.static
+        np.testing.assert_array_equal(rep.comparisons["cb_vs_rbe2"].error, ref.comparisons["cb_vs_rbe2"].error)
+    other = (SeatSupport("B1", (3e8, 2e8), 1e8, 0.3), SeatSupport("B2", (3e8, 2.5e8), 0.0, 1.0))
+    with pytest.raises(AssertionError, match="although cached"):
+        run_modal_report(*args, other, **kw)
+    with pytest.raises(AssertionError, match="although cached"):
+        run_modal_report(*args, SUPPORTS, **{**kw, "settings": replace(SETTINGS, f_max=11000.0)})
