@@ -3,8 +3,8 @@
 The train is built and statically preloaded at the --from speed; the governor then follows
 the ramp to the --to speed (at --rate r/min per s, or in --duration s; the acceleration
 rises and falls over --blend s), and holds it for --settle s (exudyn_model.system.run_up,
-docs/run_up.md). Writes into DIR (default results/run_up): the run (results.npz,
-signals.csv, metadata.json), order_tracking.png (order map and order tracks of the mesh
+docs/run_up.md). Writes into DIR (default results/run_up): the run (results.nc,
+metadata.json), order_tracking.png (order map and order tracks of the mesh
 forces and the largest support force against speed), order_tracks.csv and
 order_peaks.json.
 """
