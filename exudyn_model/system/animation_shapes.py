@@ -35,7 +35,6 @@ from dataclasses import dataclass
 
 from exudyn.rigidBodyUtilities import RotXYZ2RotationMatrix, RotationVector2RotationMatrix
 import numpy as np
-from scipy.linalg import expm
 
 from exudyn_model.shafts.rotor import rotor_matrices, seat_coordinates, spin_vector
 from fem.pipeline import ReducedShaft
@@ -144,6 +143,9 @@ def shaft_frame(shape: ShaftShape, q) -> tuple[np.ndarray, np.ndarray]:
         seats = s[:6 * ns].reshape(-1, 3)  # u_1, theta_1, u_2, ...: each turned back by R(-phi)
         s[:6 * ns] = (seats @ R).ravel()
         if len(s) > 6 * ns:
+            # scipy.linalg costs every program ~0.4 s of start-up (its --help included); only a frame needs it
+            from scipy.linalg import expm
+
             wrapped = float(np.angle(np.exp(1j * phi)))  # a rotation by 2 pi is the identity
             s[6 * ns:] = expm(-wrapped * shape.eta_generator) @ s[6 * ns:]
         v = (shape.field @ s).reshape(-1, 3)
