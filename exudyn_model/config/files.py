@@ -2,7 +2,8 @@
 
 Every file is written to a temporary name in its own folder and renamed into place
 (os.replace is atomic on one file system): a reader, a crash or a kill sees the old file or the
-new one, never part of it.
+new one, never part of it. The file gets the permissions of a plainly created one (0o666 less the
+umask; a temporary file alone would be private to its owner).
 """
 from __future__ import annotations
 
@@ -12,6 +13,13 @@ import tempfile
 from typing import Callable
 
 
+def _plain_mode() -> int:
+    """The mode of a file created by open(): 0o666 less the process umask."""
+    umask = os.umask(0)
+    os.umask(umask)
+    return 0o666 & ~umask
+
+
 def write_atomic(path, write: Callable) -> Path:
     """Call write(binary file) on a temporary file in path's folder, then rename it to path."""
     path = Path(path)
@@ -19,6 +27,23 @@ def write_atomic(path, write: Callable) -> Path:
     try:
         with os.fdopen(fd, "wb") as f:
             write(f)
+        os.chmod(tmp, _plain_mode())
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+    return path
+
+
+def write_path_atomic(path, write: Callable) -> Path:
+    """Call write(temporary path) in path's folder, then rename it to `path` (for writers that want a
+    path, not a file object: netCDF); the temporary file is removed if the write fails."""
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    os.close(fd)
+    try:
+        write(tmp)
+        os.chmod(tmp, _plain_mode())
         os.replace(tmp, path)
     finally:
         if os.path.exists(tmp):

@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from exudyn_model.system.results import write_file_atomic
+from exudyn_model.config.files import write_path_atomic
 from exudyn_model.system.run_file import COMPRESSION, ENGINE, jsonable
 
 STORE = "study.nc"
@@ -70,7 +70,7 @@ def write_record(run_dir, record: dict) -> Path:
             raise ValueError(f"reduce feature {k!r} has the name of a summary number; rename it")
         features[k] = _as_variable(xr, k, v).to_dict(data="list")
     text = json.dumps(dict(record, features=features), default=jsonable)
-    return write_file_atomic(Path(run_dir) / RECORD, lambda p: Path(p).write_text(text))
+    return write_path_atomic(Path(run_dir) / RECORD, lambda p: Path(p).write_text(text))
 
 
 def read_record(run_dir) -> dict | None:
@@ -146,7 +146,7 @@ def study_markdown(ds) -> str:
 def write_store(out, ds) -> Path:
     """Write the store atomically to out/study.nc."""
     encoding = {k: dict(COMPRESSION) for k, v in ds.data_vars.items() if v.dtype != object}
-    return write_file_atomic(Path(out) / STORE, lambda p: ds.to_netcdf(p, engine=ENGINE, encoding=encoding))
+    return write_path_atomic(Path(out) / STORE, lambda p: ds.to_netcdf(p, engine=ENGINE, encoding=encoding))
 
 
 def open_store(out):

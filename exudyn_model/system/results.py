@@ -17,13 +17,12 @@ import json
 import os
 from pathlib import Path
 import signal
-import tempfile
 import threading
 
 import numpy as np
 
 from exudyn_model.bearings.base import support_force
-from exudyn_model.config.files import write_atomic
+from exudyn_model.config.files import write_atomic, write_path_atomic
 from exudyn_model.system import run_file
 from exudyn_model.system.provenance import basic_provenance, versions
 
@@ -82,7 +81,7 @@ class TrainResults:
                     message=self.message)
         meta.setdefault("provenance", basic_provenance())
         ds = run_file.to_dataset(self.t, self.signals, meta, {k: signal_unit(k) for k in self.signals})
-        write_file_atomic(out / "results.nc", lambda path: run_file.write(path, ds))
+        write_path_atomic(out / "results.nc", lambda path: run_file.write(path, ds))
         if csv:
             self.write_csv(out / "signals.csv")
         text = json.dumps(meta, indent=2, default=run_file.jsonable)
@@ -111,20 +110,6 @@ class TrainResults:
                 signals = {k.replace("__", ":"): z[k] for k in z.files if k != "t"}
         meta.pop("status", None)  # derived from completed and message
         return cls(t, signals, meta, meta.pop("completed", True), meta.pop("stopped_at", 0.0), meta.pop("message", ""))
-
-
-def write_file_atomic(path: Path, write) -> Path:
-    """Call write(temporary path) in path's folder, then rename it to `path` (for writers that want a
-    path, not a file object: netCDF); the temporary file is removed if the write fails."""
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.close(fd)
-    try:
-        write(tmp)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-    return path
 
 
 _UNITS = {"force": "N", "force_coast": "N", "deflection": "m", "deflection_coast": "m", "torque": "Nm",

@@ -128,7 +128,7 @@ def test_the_store_is_never_half_written(tmp_path, monkeypatch):
            "features": {}, "labels": {"speed_rpm": 1.0}}
     write_store(tmp_path, build_dataset([rec["labels"]], [rec], {}))
     before = (tmp_path / "study.nc").read_bytes()
-    real = store_mod.write_file_atomic
+    real = store_mod.write_path_atomic
 
     def partial(path, write):
         def broken(p):
@@ -137,7 +137,7 @@ def test_the_store_is_never_half_written(tmp_path, monkeypatch):
             raise OSError("disk full")
         return real(path, broken)
 
-    monkeypatch.setattr(store_mod, "write_file_atomic", partial)
+    monkeypatch.setattr(store_mod, "write_path_atomic", partial)
     with pytest.raises(OSError):
         write_store(tmp_path, build_dataset([rec["labels"]], [dict(rec, summary={"a_N": 2.0})], {}))
     assert (tmp_path / "study.nc").read_bytes() == before
