@@ -26,7 +26,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 from exudyn_model.config.speed_ramp import RPM
 
@@ -67,6 +66,9 @@ def resample_to_angle(t, x, phi, samples_per_rev: int = 512):
     dphi = 2.0 * np.pi / samples_per_rev
     phi_u = phi[0] + dphi * np.arange(int(np.floor((phi[-1] - phi[0]) / dphi)) + 1)
     t_u = np.interp(phi_u, phi, t)
+    # scipy.interpolate costs the run-up program ~0.4 s of start-up (its --help included); only this needs it
+    from scipy.interpolate import CubicSpline
+
     return phi_u, t_u, CubicSpline(t, x)(t_u)
 
 

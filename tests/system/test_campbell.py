@@ -145,7 +145,11 @@ def test_train_labels_name_the_drive_line_and_the_mesh_modes(mean_train_modes):
         f, _ = lm.mesh_mode(pair)
         j = int(np.argmin(np.abs(lm.frequencies - f)))
         assert lm.labels[j].split()[0] in ("mesh", "torsion"), lm.labels[j]
-    assert np.all(np.abs(lm.damping_ratio) < 1e-8)  # the conservative gyroscopic system: lambda = +-i w
+    # the conservative gyroscopic system: lambda = +-i w. The general eigen-solver leaves a round-off
+    # real part of up to 1.3e-8 of |lambda| with the gears folded into the rotors (7e-9 with the gears as
+    # rigid bodies, measured 2026-12-18); the train's own damping, which a wrong split of D would let
+    # in, gives at least 4e-3 below 2.5 kHz (the damped test below): the bound lies between the two
+    assert np.all(np.abs(lm.damping_ratio) < 1e-6)
 
 
 def test_damped_running_modes_decay(mean_train_modes):

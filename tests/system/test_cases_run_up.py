@@ -35,7 +35,7 @@ def test_a_short_ramp_writes_the_run_and_its_order_tracks(tmp_path):
     argv = ["--from", "1000", "--to", "1100", "--duration", "0.03", "--hold", "0.005", "--blend", "0.005",
             "--settle", "0.005", "--shafts", "rigid", "--revs-per-block", "0.5", "--out", str(out), "--quiet"]
     assert main(argv) == 0
-    for f in ("order_tracking.png", "order_tracks.csv", "order_peaks.json", "metadata.json", "results.npz"):
+    for f in ("order_tracking.png", "order_tracks.csv", "order_peaks.json", "metadata.json", "results.nc"):
         assert (out / f).is_file(), f
     r = TrainResults.load(out)
     assert r.meta["run_up"]["end_rpm"] == 1100.0 and r.completed
