@@ -23,6 +23,7 @@ import time
 
 import numpy as np
 
+from exudyn_model.studies.executors import SOLVER_WORKER_CONFIG, solver_worker_environ
 from exudyn_model.studies.runner import run_study
 from exudyn_model.studies.spec import RunSpec
 from exudyn_model.studies.warm import warm_reductions
@@ -33,7 +34,7 @@ def specs(n: int, t_end: float, shafts: str) -> list[RunSpec]:
                     labels={"speed_rpm": float(s)}) for s in np.linspace(800.0, 2400.0, n)]
 
 
-def run_case(case: str, sp, out: Path, profile: bool = False):
+def run_case(case: str, sp, out: Path, dask_defaults: bool = False):
     workers = int(case[-1])
     t0, c0, l0 = time.perf_counter(), time.process_time(), os.getloadavg()[0]
     k0 = _children_cpu()
@@ -44,9 +45,12 @@ def run_case(case: str, sp, out: Path, profile: bool = False):
         import dask  # the "cluster" extra
         from distributed import Client, LocalCluster
 
-        # the workers' statistical profiler (a stack sample of every thread every 10 ms) cost +82 % CPU
-        # on 2 workers; off, as docs/studies.md recommends for solver workers (--dask-profile: on)
-        with dask.config.set({"distributed.worker.profile.enabled": profile}), LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None) as cl, \
+        # the solver-worker settings (studies.executors.SOLVER_WORKER_CONFIG: the profiler off, slow event-loop
+        # ticks), in the config the nannies hand to their workers and in the environment the workers inherit;
+        # --dask-defaults: Dask's own defaults (the profiler alone cost +82 % CPU on 2 workers)
+        config = {} if dask_defaults else SOLVER_WORKER_CONFIG
+        os.environ.update({} if dask_defaults else solver_worker_environ())
+        with dask.config.set(config), LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None) as cl, \
                 Client(cl) as client:
             study = run_study(sp, out, scheduler=client, say=lambda m: None)
     wall = time.perf_counter() - t0
@@ -66,7 +70,8 @@ def main(argv=None) -> int:
     ap.add_argument("--runs", type=int, default=8)
     ap.add_argument("--t-end", type=float, default=0.1)
     ap.add_argument("--shafts", default="rotor", choices=("rotor", "rigid", "ffrf"))
-    ap.add_argument("--dask-profile", action="store_true", help="leave the Dask workers' profiler on")
+    ap.add_argument("--dask-defaults", action="store_true",
+                    help="Dask's default worker settings instead of studies.executors.SOLVER_WORKER_CONFIG")
     ap.add_argument("--cases", nargs="+", default=["pool1", "pool2", "dask1", "dask2"],
                     choices=["pool1", "pool2", "dask1", "dask2"])
     a = ap.parse_args(argv)
@@ -78,7 +83,7 @@ def main(argv=None) -> int:
     print("| case | wall s | CPU s main process | CPU s workers | load before / after |")
     print("|---|---|---|---|---|")
     for case in a.cases:
-        wall, cpu, cpu_workers, l0, l1, study = run_case(case, sp, root / case, a.dask_profile)
+        wall, cpu, cpu_workers, l0, l1, study = run_case(case, sp, root / case, a.dask_defaults)
         res[case], cpu_w[case] = wall, cpu + cpu_workers
         forces = [study.load(i)["mesh:pair1:force"] for i in range(a.runs)]
         if ref is None:

@@ -12,6 +12,11 @@
 ``completed(futures)`` yields the futures as they finish, for both kinds: ``distributed.as_completed``
 for Dask futures (``concurrent.futures.as_completed`` does not work on them, dask/distributed#3695).
 Tasks must be module-level functions (picklable); every task builds its own Exudyn system.
+
+``SOLVER_WORKER_CONFIG`` is the Dask configuration for workers that run solves (docs/studies.md): the
+worker's event loop runs beside the solve in the same process, and its 20 ms ticks and 10 ms profiler
+samples each take the GIL from the solve's per-step Python; ``solver_worker_environ()`` gives the same
+as environment variables (DASK_...) for job scripts.
 """
 from __future__ import annotations
 
@@ -19,6 +24,24 @@ from concurrent.futures import Executor, Future, ProcessPoolExecutor, as_complet
 from contextlib import contextmanager
 import multiprocessing
 import os
+
+
+# measured in benchmarks/bench_sweep.py (docs/performance.md, "study runner"): the Dask defaults cost
+# +16-24 % wall time against the local pool on 0.2 s rotor runs, these settings -3 %
+SOLVER_WORKER_CONFIG = {
+    "distributed.worker.profile.enabled": False,  # the statistical profiler: a stack sample every 10 ms
+    "distributed.admin.tick.interval": "1s",  # the event loop's blocked-loop watchdog (default 20 ms)
+    "distributed.admin.tick.limit": "30s",  # warn only when the loop is blocked this long (a solve step is not)
+    "distributed.admin.system-monitor.interval": "5s",  # CPU / memory / network sampling (default 500 ms)
+    "distributed.worker.memory.monitor-interval": "2s",  # the memory limit check (default 100 ms)
+}
+
+
+def solver_worker_environ() -> dict[str, str]:
+    """SOLVER_WORKER_CONFIG as Dask's environment variables (DASK_DISTRIBUTED__ADMIN__TICK__INTERVAL=1s, ...),
+    for the workers' job script or environment."""
+    return {"DASK_" + key.upper().replace(".", "__").replace("-", "_"): str(value)
+            for key, value in SOLVER_WORKER_CONFIG.items()}
 
 
 class InProcessExecutor(Executor):
