@@ -23,6 +23,7 @@ from exudyn_model.studies.ablation_report import write_ablation_report
 from exudyn_model.studies.runner import Study
 from exudyn_model.studies.store import STORE, study_markdown
 from exudyn_model.system.results import TrainResults
+from exudyn_model.system.steady_case import VARIANTS
 
 
 def _runs(run_dir: Path) -> dict:
@@ -33,7 +34,9 @@ def _runs(run_dir: Path) -> dict:
     if "baseline" not in names:
         raise ValueError(f"{run_dir} holds no stored run: no metadata.json, no study.nc and no baseline/ "
                          f"folder (found run folders: {names})")
-    return {n: TrainResults.load(run_dir / n) for n in ["baseline"] + [n for n in names if n != "baseline"]}
+    # the order of the run-time summaries (steady_case.check_variants), then any other run folders
+    order = [n for n in VARIANTS if n in names] + [n for n in names if n not in VARIANTS]
+    return {n: TrainResults.load(run_dir / n) for n in order}
 
 
 def report(run_dir, out=None, figures: bool = True, csv: bool = False, say=print) -> list[Path]:

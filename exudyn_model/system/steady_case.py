@@ -50,7 +50,9 @@ def check_variants(names) -> list[str]:
     unknown = sorted(set(names) - set(VARIANTS))
     if unknown or "baseline" not in names:
         raise ValueError(f"variants must include 'baseline' and name only {list(VARIANTS)}, got {names}")
-    return names
+    # in the order of VARIANTS, whatever order they were given in: the summaries list the runs in it, and
+    # a stored case reopened by `powertrain report` (cli.report) lists them in the same order
+    return [v for v in VARIANTS if v in names]
 
 
 # what a run of the case writes into its folder besides the variants' subfolders

@@ -5,8 +5,10 @@ from exudyn_model.cli import report as report_cli
 
 def test_reopened_case_gives_the_run_time_summary(tmp_path, load_case, monkeypatch):
     out = tmp_path / "case"
+    # every variant, given in another order than the case's own (the summaries list them in the case's)
     assert load_case("run_2000rpm").main(["--shafts", "rigid", "--t-end", "0.02", "--variants",
-                                          "baseline,average_engine", "--out", str(out), "--quiet"]) == 0
+                                          "average_engine,rigid_bearings,baseline", "--out", str(out),
+                                          "--quiet"]) == 0
     at_run = {n: (out / n).read_bytes() for n in ("summary.json", "summary.md")}
     redraw = tmp_path / "redraw"
     assert load_case("report").main([str(out), "--out", str(redraw), "--quiet"]) == 0
