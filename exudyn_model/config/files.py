@@ -22,17 +22,11 @@ def _plain_mode() -> int:
 
 def write_atomic(path, write: Callable) -> Path:
     """Call write(binary file) on a temporary file in path's folder, then rename it to path."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as f:
+    def to_file(tmp):
+        with open(tmp, "wb") as f:
             write(f)
-        os.chmod(tmp, _plain_mode())
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-    return path
+
+    return write_path_atomic(path, to_file)
 
 
 def write_path_atomic(path, write: Callable) -> Path:
