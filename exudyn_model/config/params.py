@@ -200,19 +200,25 @@ def load_train(path: str | Path | None = None, overrides: Mapping[str, Any] | No
     """Read a train description (TOML). ``None`` -> the embedded paper train. overrides: dotted
     keys with the unit suffix and their values, set in the file before it is checked, e.g.
     ``{"engine.speed_rpm": 1400}`` (apply_overrides)."""
-    if path is None:
-        text = resources.files("exudyn_model.data").joinpath(DEFAULT_TRAIN).read_text(encoding="utf-8")
-        source = f"<embedded {DEFAULT_TRAIN}>"
-    else:
-        text, source = read_text_file(path), str(path)
-    try:
-        raw = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as e:
-        raise ConfigError(f"'{source}' is not valid TOML: {e}") from None
+    raw, source = read_toml(path, DEFAULT_TRAIN)
     if overrides:
         apply_overrides(raw, overrides)
         source += " with " + ", ".join(f"{k} = {v!r}" for k, v in overrides.items())
     return parse_train(raw, source=source)
+
+
+def read_toml(path: str | Path | None, embedded: str) -> tuple[dict, str]:
+    """(parsed TOML, source name) of the file `path`, or of the packaged file `embedded`
+    (exudyn_model/data) when path is None; ConfigError naming the file if it is not valid TOML."""
+    if path is None:
+        text = resources.files("exudyn_model.data").joinpath(embedded).read_text(encoding="utf-8")
+        source = f"<embedded {embedded}>"
+    else:
+        text, source = read_text_file(path), str(path)
+    try:
+        return tomllib.loads(text), source
+    except tomllib.TOMLDecodeError as e:
+        raise ConfigError(f"'{source}' is not valid TOML: {e}") from None
 
 
 def apply_overrides(raw: dict, overrides: Mapping[str, Any]) -> dict:

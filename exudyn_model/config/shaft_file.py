@@ -9,12 +9,10 @@ needed: the seats of kind "bearing" are where the analysis puts its supports. Th
 from __future__ import annotations
 
 from dataclasses import dataclass
-from importlib import resources
 from pathlib import Path
-import tomllib
 from typing import Any, Mapping
 
-from exudyn_model.config.params import ShaftPlacement, _build, _frozen_map, _materials, _shafts, read_text_file
+from exudyn_model.config.params import ShaftPlacement, _build, _frozen_map, _materials, _shafts, read_toml
 from exudyn_model.config.units import to_si
 from exudyn_model.config.validation import ConfigError, check_document
 from fem.geometry import Material
@@ -58,13 +56,4 @@ def parse_shafts(raw: Mapping[str, Any], source: str = "<dict>") -> ShaftSet:
 
 def load_shafts(path: str | Path | None = None) -> ShaftSet:
     """Read a shaft file (TOML; None: the shipped example, ``exudyn_model/data/example_shaft.toml``)."""
-    if path is None:
-        text = resources.files("exudyn_model.data").joinpath(EXAMPLE).read_text(encoding="utf-8")
-        source = f"<embedded {EXAMPLE}>"
-    else:
-        text, source = read_text_file(path), str(path)
-    try:
-        raw = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as e:
-        raise ConfigError(f"'{source}' is not valid TOML: {e}") from None
-    return parse_shafts(raw, source)
+    return parse_shafts(*read_toml(path, EXAMPLE))
