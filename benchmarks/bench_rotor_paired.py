@@ -18,11 +18,17 @@ Variants (the model switches of exudyn_model.system.build and exudyn_model.engin
   rotor-oldlog    the default with the engine coupling log read in every step (EngineAndGovernor)
   rotor-frozen    the default with the per-step laws frozen after the preload (no per-step Python:
                   the floor; results differ)
+  rotor-oldsolver the default model with the solver of 871f272: Exudyn's zero Newton start, relative
+                  tolerance 1e-5, EXUdense
+  rotor-tol5      the default with relative tolerance 1e-5 (extrapolated start, sparse)
+  rotor-zerostart the default with Exudyn's zero Newton start (relative tolerance auto, sparse)
+  rotor-symripple the default with the bearing ripple as symbolic spring laws of one per-step variable
   rigid           rigid shafts
 """
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import os
 from pathlib import Path
 import sys
@@ -32,9 +38,10 @@ for _v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_v, "1")
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from exudyn_model.bearings.base import symbolic_ripple  # noqa: E402
 import exudyn_model.engine.drive as drive  # noqa: E402
 from exudyn_model.config.params import load_train  # noqa: E402
-from exudyn_model.mbs.solve import quiet_allocation_check  # noqa: E402
+from exudyn_model.mbs.solve import Progress, solve_dynamic  # noqa: E402
 from exudyn_model.mbs.stepping import step_updater  # noqa: E402
 import exudyn_model.system.build as build  # noqa: E402
 from exudyn_model.system.options import ModelOptions  # noqa: E402
@@ -44,7 +51,12 @@ import exudyn_model.system.simulate as simulate  # noqa: E402
 VARIANTS = {"rotor-unfolded": ("step", False, False, "rotor"), "rotor-foldonly": ("step", True, False, "rotor"),
             "rotor": ("step", True, True, "rotor"), "rotor-symbolic": ("symbolic", True, True, "rotor"),
             "rotor-oldlog": ("step", True, True, "rotor"), "rotor-frozen": ("step", True, True, "rotor"),
+            "rotor-oldsolver": ("step", True, True, "rotor"), "rotor-tol5": ("step", True, True, "rotor"),
+            "rotor-zerostart": ("step", True, True, "rotor"), "rotor-symripple": ("step", True, True, "rotor"),
             "rigid": ("step", True, True, "rigid")}
+# solver settings of the variants that differ from the defaults
+SOLVER = {"rotor-oldsolver": dict(newton_start="zero", relative_tolerance=1e-5, linear_solver="dense"),
+          "rotor-tol5": dict(relative_tolerance=1e-5), "rotor-zerostart": dict(newton_start="zero")}
 
 
 def build_variant(name: str, settings):
@@ -58,6 +70,9 @@ def build_variant(name: str, settings):
         model = build.build_train(load_train(), ModelOptions(shafts=shafts))
     finally:
         build.LAW_METHOD, build.FOLD_GEARS, drive.CONSTANT_MASS_ENGINE, drive.SensorLogGovernor = saved
+    if name == "rotor-symripple":
+        for bearing in model.bearings.values():
+            symbolic_ripple(model.mbs, bearing)
     model.mbs.Assemble()
     simulate.static_preload(model, settings)
     if name == "rotor-frozen":
@@ -71,22 +86,26 @@ def main(argv=None) -> None:
     p.add_argument("--rounds", type=int, default=16, help="chunks per variant")
     p.add_argument("--steps", type=int, default=300, help="time steps per chunk (h = 1e-5 s)")
     a = p.parse_args(argv)
-    st = simulate.SolverSettings(t_end=a.steps * 1e-5, step=1e-5, output_step=2e-5)
-    models = {n: (build_variant(n, st), simulate.exudyn_settings(st)) for n in a.variants}
+    base_settings = simulate.SolverSettings(t_end=a.steps * 1e-5, step=1e-5, output_step=2e-5)
+    models = {}
+    for n in a.variants:
+        st = dataclasses.replace(base_settings, **SOLVER.get(n, {}))
+        models[n] = (build_variant(n, st), st)
     times = {n: [] for n in a.variants}
-    with quiet_allocation_check():
-        for _ in range(a.rounds):
-            for n, (m, ss) in models.items():
-                c0 = time.process_time()
-                m.mbs.SolveDynamic(ss, autoAssemble=False)
-                times[n].append(1e6 * (time.process_time() - c0) / st.n_steps)
+    for _ in range(a.rounds):
+        for n, (m, st) in models.items():
+            c0 = time.process_time()
+            out = solve_dynamic(m.mbs, st, Progress(st.t_end))  # the solve of every run (Newton start, solver)
+            times[n].append(1e6 * (time.process_time() - c0) / st.n_steps)
+            if not out.completed:
+                raise RuntimeError(f"{n}: {out.message}")
     base = a.variants[0]
     print(f"{a.rounds} rounds of {a.steps} steps, load average {os.getloadavg()[0]:.1f}")
     print(f"{'variant':16s} {'median us/step':>14s} {'min':>7s} {base + ' / this':>24s} {'it/step':>8s}")
     for n, (m, _) in models.items():
         t = sorted(times[n])
         r = sorted(b / x for x, b in zip(times[n], times[base]))
-        it = m.mbs.sys["dynamicSolver"].it.newtonStepsCount / st.n_steps
+        it = m.mbs.sys["dynamicSolver"].it.newtonStepsCount / base_settings.n_steps
         print(f"{n:16s} {t[len(t) // 2]:14.1f} {t[0]:7.1f} {r[len(r) // 2]:24.3f} {it:8.2f}")
 
 

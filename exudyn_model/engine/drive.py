@@ -31,6 +31,7 @@ from exudyn_model.engine.flexible_coupling import coupling_load, coupling_torque
 from exudyn_model.engine.inertia import add_engine_body, engine_inertia
 from exudyn_model.mbs.stepping import SpinReader, step_updater
 from exudyn_model.physics.engine_orders import torque_fourier
+from exudyn_model.physics.fourier_table import FourierTable
 from exudyn_model.physics.indicator import default_indicator
 
 # the analytic drives' engine body as a constant-mass ObjectGenericODE2 with rotor shafts
@@ -66,7 +67,7 @@ class EngineAndGovernor:
                  coupling, engine_marker):
         self.load, self.reader, self.coupling, self.engine_marker = load, reader, coupling, engine_marker
         self.t0, self.a, self.b = series
-        self.k = 0.5 * np.arange(1, len(self.a) + 1)
+        self.torque_of = FourierTable(self.t0, self.a, self.b)  # T at the phase theta / 2 of the half orders
         self.sense = sense
         self.w0 = speed
         self.J_eq = J_eq
@@ -79,7 +80,7 @@ class EngineAndGovernor:
         # the feed-forward torque J_eq dw/dt; `inertia_series` (T0, a, b): the reciprocating-inertia part of
         # the series at the speed w0, rescaled by (w / w0)^2 at the actual speed w
         self.ramp = None
-        self.inertia_series = None
+        self._inertia_series, self._inertia_of = None, None
         self._log_t, self._log_T, self.log_applied, self._log_force = [], [], [], []
 
     @property
@@ -94,16 +95,23 @@ class EngineAndGovernor:
     def log_force(self) -> list:
         return self._log_force
 
+    @property
+    def inertia_series(self):
+        """(T0, a, b) of the reciprocating-inertia part of the series at the speed w0, or None."""
+        return self._inertia_series
+
+    @inertia_series.setter
+    def inertia_series(self, series) -> None:
+        self._inertia_series = series
+        self._inertia_of = None if series is None else FourierTable(*series)
+
     def engine_torque(self, theta, w=None):
-        """T(theta) [N m] of the series at crank angle theta [rad]; with ``inertia_series`` set and the
+        """T(theta) [N m] of the series at crank angle theta [rad] (Eq. 1 in half orders, evaluated by a
+        physics.fourier_table.FourierTable at the phase theta / 2); with ``inertia_series`` set and the
         crank speed w [rad/s] given, its inertia part scaled to w (T_inertia ~ w^2, paper Eq. 1)."""
-        if len(self.a) == 0:
-            return self.t0
-        ph = self.k * theta
-        T = self.t0 + float(np.cos(ph) @ self.a + np.sin(ph) @ self.b)
-        if self.inertia_series is not None and w is not None:
-            t0, a, b = self.inertia_series
-            T += ((w / self.w0) ** 2 - 1.0) * (t0 + float(np.cos(ph) @ a + np.sin(ph) @ b))
+        T = self.torque_of(0.5 * theta)
+        if self._inertia_of is not None and w is not None:
+            T += ((w / self.w0) ** 2 - 1.0) * self._inertia_of(0.5 * theta)
         return T
 
     def reference(self, t):

@@ -56,10 +56,11 @@ from exudyn.itemInterface import (MarkerNodeCoordinate, MarkerNodeCoordinates, N
                                   SensorNode, SensorObject, VObjectConnectorCoordinateSpringDamperExt)
 import numpy as np
 
-from exudyn_model.gears.law import (MeshGeometry, MeshLaw, _harmonics, _k_scalar, _prediction, flank_force_scalar,
-                                    mesh_error, mesh_error_rate, mesh_stiffness)
+from exudyn_model.gears.law import (MeshGeometry, MeshLaw, _harmonics, _k_scalar, flank_force_scalar, mesh_error,
+                                    mesh_error_rate, mesh_stiffness)
+from exudyn_model.gears.step_update import MeshStepUpdate, MeshVariableUpdate
 from exudyn_model.gears.symbolic_law import MeshVariables, flank_expr, mesh_force_function
-from exudyn_model.mbs.stepping import SpinReader, keep_alive, step_updater
+from exudyn_model.mbs.stepping import keep_alive, step_updater
 from exudyn_model.physics.gear_pair import line_of_action
 
 METHODS = ("step", "python", "symbolic")
@@ -158,7 +159,7 @@ def add_gear_mesh(mbs, pinion_node, gear_node, law: MeshLaw, geometry: MeshGeome
         if law.contact_loss:
             _install_symbolic_contact(mbs, mesh)
         if law.needs_update:
-            step_updater(mbs).add(_MeshStepUpdate(mbs, mesh))
+            step_updater(mbs).add(MeshStepUpdate(mbs, mesh))
     return mesh
 
 
@@ -187,58 +188,6 @@ def _loa_spring(mbs, states, n, r1, r2, k, c, offset, velocity_offset):
     return spring, tuple(aux), tuple(cons)
 
 
-class _MeshStepUpdate:
-    """Per-step update of stiffness, offset (= e) and velocityOffset (= de/dt)
-    at the predicted end-of-step pinion roll angle theta + h*omega (coast
-    flank: offset b - e, velocityOffset -de/dt)."""
-    def __init__(self, mbs, mesh: GearMesh):
-        self.reader = SpinReader(mbs, mesh.pinion_node)
-        self.spring = mesh.spring
-        self.coast = mesh.coast_spring
-        law = mesh.law
-        self.sense = mesh.geometry.drive_sense
-        self.k0, self.z = law.k0, law.z_pinion
-        self.harm = _harmonics(law)
-        self.er, self.phi, self.b = law.error_amplitude, law.error_phase, law.backlash
-
-    def coefficients(self, mbs, h, configuration=None):
-        """(k, e, de/dt) at the predicted end-of-step pinion roll angle (law module)."""
-        th, w = self.reader.angle_rate(mbs, configuration)
-        th, w = self.sense * th, self.sense * w
-        x = self.z * (th + _prediction(h * w, self.z))
-        k = _k_scalar(self.k0, self.harm, x)
-        if self.er > 0:
-            return k, self.er * math.sin(x + self.phi), self.er * self.z * w * math.cos(x + self.phi)
-        return k, 0.0, 0.0
-
-    def __call__(self, mbs, t, h, configuration=None):
-        self.set(mbs, *self.coefficients(mbs, h, configuration))
-
-    def set(self, mbs, k, e, ed):
-        set_ = mbs.SetObjectParameter
-        set_(self.spring, "stiffness", k)
-        if self.er > 0:
-            set_(self.spring, "offset", e)
-            set_(self.spring, "velocityOffset", ed)
-        if self.coast is not None:
-            set_(self.coast, "stiffness", k)
-            if self.er > 0:
-                set_(self.coast, "offset", self.b - e)
-                set_(self.coast, "velocityOffset", -ed)
-
-    def refresh(self, mbs, configuration):
-        """Set the parameters for the state of ``configuration`` (no prediction)."""
-        self(mbs, 0.0, 0.0, configuration)
-
-
-class _MeshVariableUpdate(_MeshStepUpdate):
-    """The per-step k, e, de/dt of _MeshStepUpdate into the mesh's MeshVariables, not the springs."""
-    variables: MeshVariables | None = None
-
-    def set(self, mbs, k, e, ed):
-        self.variables.set(k, e, ed)
-
-
 def _symbolic_flank(mbs, spring, w):
     """The contact law (gears.symbolic_law.flank_expr) as a symbolic springForceUserFunction of
     ``spring`` with its stiffness, damping, offset, velocityOffset (set per step, _MeshStepUpdate)."""
@@ -265,7 +214,7 @@ def _install_symbolic_law(mbs, mesh: GearMesh):
     """Flank laws (and the linear law of the static preload) as symbolic functions of the mesh's
     per-step MeshVariables (gears.symbolic_law), set by a _MeshVariableUpdate."""
     law = mesh.law
-    upd = _MeshVariableUpdate(mbs, mesh)
+    upd = MeshVariableUpdate(mbs, mesh)
     k_e = _initial_coefficients(mbs, mesh.pinion_node, law, mesh.geometry.drive_sense)
     mesh.variables = upd.variables = MeshVariables(f"mesh{int(mesh.spring)}", *k_e)
     if law.needs_update:

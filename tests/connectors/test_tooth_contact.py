@@ -194,6 +194,35 @@ def test_free_flight_across_the_backlash():
     assert s["force_coast"].max() > 1e3  # it did impact
 
 
+def test_skipped_coast_writes_leave_the_flight_and_the_coast_impact_bit_identical(monkeypatch):
+    """The per-step update skips the coast flank's writes while it is open by more than
+    w + 2 e_r + COAST_SKIP_MARGIN (gears.step_update.MeshStepUpdate.coast_far_open): released from the drive
+    flank across a 100 um backlash (with a mesh error, so the update runs), the run that skips equals the
+    run that always writes, sample for sample, through the coast-flank impact; and it did skip."""
+    from exudyn_model.gears import step_update
+
+    b, v, h = 1e-4, 0.2, 1e-6
+    law = MeshLaw(k0=K, z_pinion=Z1, damping=2e4, contact_loss=True, backlash=b, error_amplitude=2e-6)
+    t_ref = (b - 2 * W) / v
+    real = step_update.MeshStepUpdate.coast_far_open
+    out, skipped = {}, []
+
+    def counting(self, mbs, h_, e):
+        r = real(self, mbs, h_, e)
+        skipped.append(r)
+        return r
+
+    for variant, fn in (("skip", counting), ("always", lambda self, mbs, h_, e: False)):
+        monkeypatch.setattr(step_update.MeshStepUpdate, "coast_far_open", fn)
+        mbs, mesh, sensors = gear_pair(law, w1=50.0, approach_rate=-v, delta0=-W)
+        solve(mbs, 1.2 * t_ref, h)
+        out[variant] = signals(mbs, sensors)
+    for key, x in out["skip"].items():
+        np.testing.assert_array_equal(x, out["always"][key], err_msg=key)
+    assert out["skip"]["force_coast"].max() > 1e3  # the coast flank did impact
+    assert 0.3 < np.mean(skipped) < 1.0  # skipped in the first part of the flight, written near the coast flank
+
+
 @pytest.mark.parametrize("zeta", [0.0, 0.07])
 def test_single_impact_duration_and_restitution(zeta):
     """An impact at v = 0.9 m/s on the drive flank (largest penetration

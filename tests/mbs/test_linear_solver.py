@@ -7,7 +7,8 @@ from exudyn.itemInterface import (MarkerNodeCoordinate, NodePoint, NodePointGrou
 import numpy as np
 import pytest
 
-from exudyn_model.mbs.solve import LINEAR_SOLVERS, SolverSettings, exudyn_settings, linear_solver_type
+from exudyn_model.mbs.solve import (LINEAR_SOLVERS, SPARSE_MIN_COORDINATES, SolverSettings, exudyn_settings,
+                                    linear_solver_type, system_size)
 
 
 def _oscillator():
@@ -40,6 +41,23 @@ def test_auto_is_dense_without_ffrf_bodies():
     assert linear_solver_type(SolverSettings(linear_solver="sparse"), mbs) == exu.LinearSolverType.EigenSparse
     ss = exudyn_settings(SolverSettings(linear_solver="sparse"), mbs)
     assert ss.linearSolver.solverType == exu.LinearSolverType.EigenSparse
+
+
+def test_auto_is_sparse_for_a_large_system():
+    """SPARSE_MIN_COORDINATES mass points' coordinates (3 each) or more: EigenSparse; the count is read
+    from the assembled system (before Assemble it is 0, and auto stays dense)."""
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    n_points = -(-SPARSE_MIN_COORDINATES // 3)
+    for i in range(n_points):
+        n = mbs.AddNode(NodePoint(referenceCoordinates=[float(i), 0.0, 0.0]))
+        mbs.AddObject(ObjectMassPoint(nodeNumber=n, mass=1.0))
+    assert system_size(mbs) == 0
+    assert linear_solver_type(SolverSettings(), mbs) == exu.LinearSolverType.EXUdense
+    mbs.Assemble()
+    assert system_size(mbs) == 3 * n_points >= SPARSE_MIN_COORDINATES
+    assert linear_solver_type(SolverSettings(), mbs) == exu.LinearSolverType.EigenSparse
+    assert linear_solver_type(SolverSettings(linear_solver="dense"), mbs) == exu.LinearSolverType.EXUdense
 
 
 def test_dense_and_sparse_give_the_same_motion():

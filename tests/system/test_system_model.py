@@ -38,10 +38,29 @@ def average(train):
                progress=False)
 
 
-def test_speed_ratio_equals_tooth_ratios(base):
+def test_speed_ratio_equals_tooth_ratios(base, train):
+    """Rigid teeth: mean output / input speed = (33/26)(37/21), up to what the flank approach of each
+    pair changes over the window. On rigid shafts, s (rb_p dphi_p + rb_g dphi_g) = d delta - n . d(u_p - u_g)
+    for a pair (delta: mesh:<pair>:deflection, u: the gear centres, |n| = 1), so the window's ratio is off
+    the tooth ratio by at most sum (|d delta| + |d(u_p - u_g)|) / (rb_gear |d phi_gear|) (+ 2e-5 for the
+    sampled means). The teeth rattle across the
+    backlash (docs/gear_mesh.md), so that term is up to ~1e-4 and differs between runs that agree to the
+    Newton tolerance (the rattling train is sensitive to its start): the identity, not a fixed 1e-4, is the
+    check."""
+    from exudyn_model.config import parts as tp
+
     m = base.window()
     w_in, w_out = base["omega:G33"][m].mean(), base["omega:G21"][m].mean()
-    assert abs(w_out / w_in) == pytest.approx((33 / 26) * (37 / 21), rel=1e-4)
+    span = base.t[m][-1] - base.t[m][0]
+    slack = 0.0
+    for pair, pinion, gear in (("pair1", "G33", "G26"), ("pair2", "G37", "G21")):
+        d = base[f"mesh:{pair}:deflection"][m]
+        du = [base[f"gear:{pinion}:u{c}"][m] - base[f"gear:{gear}:u{c}"][m] for c in "xy"]
+        change = abs(d[-1] - d[0]) + math.hypot(du[0][-1] - du[0][0], du[1][-1] - du[1][0])
+        rb_gear = tp.gear_pair(train, pair).gear.base_radius
+        slack += change / (rb_gear * abs(base[f"omega:{gear}"][m].mean()) * span)
+    assert abs(abs(w_out / w_in) / ((33 / 26) * (37 / 21)) - 1) <= slack + 2e-5
+    assert slack < 1e-3  # the flank approach stays within the backlash: no slip of the train
     assert base.completed
 
 
