@@ -18,12 +18,11 @@ Variants (the model switches of exudyn_model.system.build and exudyn_model.engin
   rotor-oldlog    the default with the engine coupling log read in every step (EngineAndGovernor)
   rotor-frozen    the default with the per-step laws frozen after the preload (no per-step Python:
                   the floor; results differ)
-  rotor-oldsolver the default model with the solver of 871f272: Exudyn's zero Newton start, relative
-                  tolerance 1e-5, EXUdense
-  rotor-tol5      the default with relative tolerance 1e-5 (extrapolated start, sparse)
-  rotor-zerostart the default with Exudyn's zero Newton start (relative tolerance auto, sparse)
+  rotor-dense     the default with EXUdense (the linear solver before "auto" chose EigenSparse for it)
+  rotor-tol4      the default with relative tolerance 1e-4
   rotor-symripple the default with the bearing ripple as symbolic spring laws of one per-step variable
-  rigid           rigid shafts
+  rigid           rigid shafts (rigid-dense: with EXUdense)
+  ffrf            FFRF shafts
 """
 from __future__ import annotations
 
@@ -51,12 +50,12 @@ import exudyn_model.system.simulate as simulate  # noqa: E402
 VARIANTS = {"rotor-unfolded": ("step", False, False, "rotor"), "rotor-foldonly": ("step", True, False, "rotor"),
             "rotor": ("step", True, True, "rotor"), "rotor-symbolic": ("symbolic", True, True, "rotor"),
             "rotor-oldlog": ("step", True, True, "rotor"), "rotor-frozen": ("step", True, True, "rotor"),
-            "rotor-oldsolver": ("step", True, True, "rotor"), "rotor-tol5": ("step", True, True, "rotor"),
-            "rotor-zerostart": ("step", True, True, "rotor"), "rotor-symripple": ("step", True, True, "rotor"),
-            "rigid": ("step", True, True, "rigid")}
+            "rotor-dense": ("step", True, True, "rotor"), "rotor-tol4": ("step", True, True, "rotor"),
+            "rotor-symripple": ("step", True, True, "rotor"), "rigid": ("step", True, True, "rigid"),
+            "rigid-dense": ("step", True, True, "rigid"), "ffrf": ("step", True, True, "ffrf")}
 # solver settings of the variants that differ from the defaults
-SOLVER = {"rotor-oldsolver": dict(newton_start="zero", relative_tolerance=1e-5, linear_solver="dense"),
-          "rotor-tol5": dict(relative_tolerance=1e-5), "rotor-zerostart": dict(newton_start="zero")}
+SOLVER = {"rotor-dense": dict(linear_solver="dense"), "rotor-tol4": dict(relative_tolerance=1e-4),
+          "rigid-dense": dict(linear_solver="dense")}
 
 
 def build_variant(name: str, settings):
@@ -95,7 +94,7 @@ def main(argv=None) -> None:
     for _ in range(a.rounds):
         for n, (m, st) in models.items():
             c0 = time.process_time()
-            out = solve_dynamic(m.mbs, st, Progress(st.t_end))  # the solve of every run (Newton start, solver)
+            out = solve_dynamic(m.mbs, st, Progress(st.t_end))  # the solve of every run (linear solver "auto")
             times[n].append(1e6 * (time.process_time() - c0) / st.n_steps)
             if not out.completed:
                 raise RuntimeError(f"{n}: {out.message}")

@@ -21,12 +21,10 @@ import exudyn as exu
 import exudyn.solver as es
 import numpy as np
 
-from exudyn_model.mbs.predictor import ExtrapolatedStart, supports
 from exudyn_model.mbs.progress import Reporter, as_reporter
 from exudyn_model.mbs.stepping import step_updater
 
 LINEAR_SOLVERS = ("auto", "dense", "sparse")
-NEWTON_STARTS = ("extrapolated", "zero")
 # object types for which "auto" picks the sparse solver (docs/performance.md, "FFRF speed")
 SPARSE_OBJECT_TYPES = ("FFRFreducedOrder",)
 # and the size (ODE2 + algebraic coordinates) from which "auto" picks it for any system: the rotor (169) and
@@ -53,11 +51,7 @@ class SolverSettings:
     (Exudyn's EXUdense: names the equation of a singular Jacobian), "sparse"
     (EigenSparse), "auto" (default: sparse for a system with an
     ObjectFFRFreducedOrder or with SPARSE_MIN_COORDINATES or more coordinates, where it was
-    measured to win, dense otherwise; docs/performance.md).
-
-    newton_start: where each step's Newton iteration starts, one of NEWTON_STARTS: "extrapolated"
-    (default: the accelerations extrapolated from the last two steps, mbs.predictor) or "zero"
-    (Exudyn's own start); both converge to the same step equations."""
+    measured to win, dense otherwise; docs/performance.md)."""
 
     t_end: float = 0.2
     step: float = 1e-5
@@ -67,13 +61,10 @@ class SolverSettings:
     output_step: float = 2e-5
     adaptive_step: bool = False
     linear_solver: str = "auto"
-    newton_start: str = "extrapolated"
 
     def __post_init__(self) -> None:
         if self.linear_solver not in LINEAR_SOLVERS:
             raise ValueError(f"solver linear_solver must be one of {LINEAR_SOLVERS}, got {self.linear_solver!r}")
-        if self.newton_start not in NEWTON_STARTS:
-            raise ValueError(f"solver newton_start must be one of {NEWTON_STARTS}, got {self.newton_start!r}")
         for k in ("t_end", "step", "relative_tolerance", "absolute_tolerance", "output_step"):
             v = getattr(self, k)
             if not (isinstance(v, (int, float)) and v > 0 and np.isfinite(v)):
@@ -244,31 +235,15 @@ def stop_on_signals(mbs):
             signal.signal(s, h)
 
 
-@contextmanager
-def newton_start(mbs, function):
-    """`function` as the system's PreNewtonResidualUserFunction for the duration (None: Exudyn's start);
-    removed afterwards, so that a static solve never sees it."""
-    if function is None:
-        yield
-        return
-    mbs.SetPreNewtonResidualUserFunction(function)
-    try:
-        yield
-    finally:
-        mbs.SetPreNewtonResidualUserFunction(0)
-
-
 def solve_dynamic(mbs, settings: SolverSettings, tracker: Progress) -> SolveOutcome:
     """Time integration of an assembled system; failures, SIGINT and SIGTERM are caught and
     reported (the results up to the last completed step are kept)."""
     ss = exudyn_settings(settings, mbs)
-    start = ExtrapolatedStart(mbs, settings.spectral_radius) \
-        if settings.newton_start == "extrapolated" and supports(mbs, ss) else None
     t0 = time.perf_counter()
     message, ok = "", True
     tracker.start()
     try:
-        with quiet_allocation_check(), stop_on_signals(mbs) as caught, newton_start(mbs, start):
+        with quiet_allocation_check(), stop_on_signals(mbs) as caught:
             ok = bool(mbs.SolveDynamic(ss, autoAssemble=False))
         if caught:
             ok, message = False, f"interrupted ({caught[0]})"
