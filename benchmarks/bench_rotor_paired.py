@@ -21,6 +21,8 @@ Variants (the model switches of exudyn_model.system.build and exudyn_model.engin
   rotor-dense     the default with EXUdense (the linear solver before "auto" chose EigenSparse for it)
   rotor-tol4      the default with relative tolerance 1e-4
   rotor-symripple the default with the bearing ripple as symbolic spring laws of one per-step variable
+  rotor-implicit  the default with the mesh stiffness implicit (method "step-implicit": k(theta) written
+                  into the springs; the default "step" splits it, gears.step_update.SplitMeshStepUpdate)
   rigid           rigid shafts (rigid-dense: with EXUdense)
   ffrf            FFRF shafts
 """
@@ -51,7 +53,8 @@ VARIANTS = {"rotor-unfolded": ("step", False, False, "rotor"), "rotor-foldonly":
             "rotor": ("step", True, True, "rotor"), "rotor-symbolic": ("symbolic", True, True, "rotor"),
             "rotor-oldlog": ("step", True, True, "rotor"), "rotor-frozen": ("step", True, True, "rotor"),
             "rotor-dense": ("step", True, True, "rotor"), "rotor-tol4": ("step", True, True, "rotor"),
-            "rotor-symripple": ("step", True, True, "rotor"), "rigid": ("step", True, True, "rigid"),
+            "rotor-symripple": ("step", True, True, "rotor"), "rotor-implicit": ("step-implicit", True, True, "rotor"),
+            "rigid": ("step", True, True, "rigid"), "rigid-implicit": ("step-implicit", True, True, "rigid"),
             "rigid-dense": ("step", True, True, "rigid"), "ffrf": ("step", True, True, "ffrf")}
 # solver settings of the variants that differ from the defaults
 SOLVER = {"rotor-dense": dict(linear_solver="dense"), "rotor-tol4": dict(relative_tolerance=1e-4),

@@ -213,6 +213,18 @@ def contact_ramp(p, w):
     return R, q / (2 * w)
 
 
+def contact_ramp_scalar(p: float, w: float) -> float:
+    """R(p) of contact_ramp for a Python float (the per-step update)."""
+    if w > 0:
+        if p <= -w:
+            return 0.0
+        if p < w:
+            q = p + w
+            return q * q / (4 * w)
+        return p
+    return p if p > 0 else 0.0
+
+
 def flank_force(k, c, w, p, p_dot):
     """One flank's contact force max(k R(p) + c R'(p) p', 0) [N] for stiffness
     k [N/m], damping c [N s/m], smoothing w [m], penetration p [m] and its

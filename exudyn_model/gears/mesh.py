@@ -58,12 +58,12 @@ import numpy as np
 
 from exudyn_model.gears.law import (MeshGeometry, MeshLaw, _harmonics, _k_scalar, flank_force_scalar, mesh_error,
                                     mesh_error_rate, mesh_stiffness)
-from exudyn_model.gears.step_update import MeshStepUpdate, MeshVariableUpdate
+from exudyn_model.gears.step_update import MeshStepUpdate, MeshVariableUpdate, SplitMeshStepUpdate
 from exudyn_model.gears.symbolic_law import MeshVariables, flank_expr, mesh_force_function
 from exudyn_model.mbs.stepping import keep_alive, step_updater
 from exudyn_model.physics.gear_pair import line_of_action
 
-METHODS = ("step", "python", "symbolic")
+METHODS = ("step", "step-implicit", "python", "symbolic")
 
 
 @dataclass
@@ -159,7 +159,8 @@ def add_gear_mesh(mbs, pinion_node, gear_node, law: MeshLaw, geometry: MeshGeome
         if law.contact_loss:
             _install_symbolic_contact(mbs, mesh)
         if law.needs_update:
-            step_updater(mbs).add(MeshStepUpdate(mbs, mesh))
+            cls = MeshStepUpdate if method == "step-implicit" else SplitMeshStepUpdate
+            step_updater(mbs).add(cls(mbs, mesh))
     return mesh
 
 

@@ -1,8 +1,10 @@
 """The per-step part of a gear mesh's law (gears.law): k, e and de/dt at the predicted end-of-step pinion angle.
 
-:class:`MeshStepUpdate` writes them into the mesh's springs once per time step (method "step" of
-gears.mesh; the Newton iterations stay in C++), :class:`MeshVariableUpdate` into its symbolic variables
-(method "symbolic"). The stiffness comes from a physics.fourier_table.FourierTable of the law's
+:class:`SplitMeshStepUpdate` (method "step" of gears.mesh, the default) keeps the springs' stiffness at
+the mean k0 and puts the time-varying part of k into the offset, evaluated at the predicted end-of-step
+approach; :class:`MeshStepUpdate` (method "step-implicit") writes k(theta) itself into the springs once per
+time step; :class:`MeshVariableUpdate` into the mesh's symbolic variables (method "symbolic"). In all three
+the Newton iterations stay in C++. The stiffness comes from a physics.fourier_table.FourierTable of the law's
 harmonics; the coast flank's writes are skipped while it is far open (MeshStepUpdate.coast_far_open),
 which leaves the results bit-identical (tests/connectors/test_tooth_contact.py).
 """
@@ -10,7 +12,7 @@ from __future__ import annotations
 
 import math
 
-from exudyn_model.gears.law import MeshLaw, _harmonics, _prediction
+from exudyn_model.gears.law import MeshLaw, _harmonics, _prediction, contact_ramp_scalar
 from exudyn_model.gears.symbolic_law import MeshVariables
 from exudyn_model.mbs.stepping import SpinReader, step_updater
 from exudyn_model.physics.fourier_table import FourierTable
@@ -51,6 +53,7 @@ class MeshStepUpdate:
         """(k, e, de/dt) at the predicted end-of-step pinion roll angle (law module)."""
         th, w = self.reader.angle_rate(mbs, configuration)
         th, w = self.sense * th, self.sense * w
+        self.omega = w  # the pinion's roll rate of this call [rad/s]
         x = self.z * (th + _prediction(h * w, self.z))
         k = self.k_of(x)
         if self.er > 0:
@@ -102,3 +105,72 @@ class MeshVariableUpdate(MeshStepUpdate):
 
     def set(self, mbs, k, e, ed, coast=True):
         self.variables.set(k, e, ed)
+
+
+class SplitMeshStepUpdate(MeshStepUpdate):
+    """MeshStepUpdate with the mesh stiffness split into its mean k0, in the springs' stiffness (constant:
+    the once-per-run Jacobian stays exact for a closed flank), and the rest, explicit at the predicted
+    end-of-step penetration p* of each flank (an implicit-explicit split, Ascher, Ruuth & Wetton 1995,
+    SIAM J. Numer. Anal. 32, 797)::
+
+        F = flank(k(theta), c, w, p, p')  ~  flank(k0, c, w, p + d, p'),   d = (k(theta) - k0) R(p*) / k0
+        p* = p_n + h p'_n + h^2 / 2 p''_n          (the start-of-step approach and its rates)
+
+    i.e. offset e - d (coast flank: b - e - d_c). Beyond the smoothing zone this is k0 p + (k - k0) p* + c p',
+    off the implicit law by (k - k0)(p* - p) = O(h^3 d3p/dt3); in a separated flank R(p*) = 0 and the law is
+    unchanged. It saves the second Newton iteration that the changing stiffness forces on the implicit form
+    (measured with its error in docs/performance.md, "Rotor hot path, round 2"). The linear law (no contact
+    loss) splits the same way with R(p) = p."""
+
+    def __init__(self, mbs, mesh):
+        super().__init__(mbs, mesh)
+        law = mesh.law
+        self.w, self.contact = law.contact_smoothing, law.contact_loss
+        self.aux = mesh.aux_nodes
+        self._index = None
+        self._split = False  # True while the springs hold k0 (the split form)
+
+    def _ramp(self, p: float) -> float:
+        return contact_ramp_scalar(p, self.w) if self.contact else p
+
+    def __call__(self, mbs, t, h, configuration=None):
+        k, e, ed = self.coefficients(mbs, h, configuration)
+        if self._index is None:
+            self._index = tuple(mbs.GetNodeODE2Index(n) for n in self.aux)
+            if self.coast is not None:
+                self._coast_index = tuple(mbs.GetNodeODE2Index(n) for n in self.coast_aux)
+        upd = self._updater if self._updater is not None else step_updater(mbs)
+        self._updater = upd
+        state = upd.start_of_step_state(mbs) if configuration is None else None
+        if state is None or h <= 0 or abs(self.z * h * self.omega) > 0.5 * math.pi:
+            # a refresh at a configuration or a static solve's load step: the implicit form (k itself in the
+            # springs), whose static equilibrium needs no outer iteration; the split starts with the first
+            # resolved time step, which gives the same force at the state it starts from
+            MeshStepUpdate.set(self, mbs, k, e, ed)
+            self._split = False
+            return
+        q, v = state
+        a = upd.start_of_step_acceleration(mbs)
+        dk = (k - self.k0) / self.k0
+        set_ = mbs.SetObjectParameter
+        if not self._split:  # back from the implicit form: the constant stiffness of the split
+            for spring in (self.spring, self.coast):
+                if spring is not None:
+                    set_(spring, "stiffness", self.k0)
+            self._split = True
+        i0, i1 = self._index
+        set_(self.spring, "offset", e - dk * self._ramp(self._predicted(q, v, a, h, i0, i1) - e))
+        if self.er > 0:
+            set_(self.spring, "velocityOffset", ed)
+        if self.coast is None or self.coast_far_open(mbs, h, e):
+            return
+        i0, i1 = self._coast_index
+        gap = self.b - e
+        set_(self.coast, "offset", gap - dk * self._ramp(self._predicted(q, v, a, h, i0, i1) - gap))
+        if self.er > 0:
+            set_(self.coast, "velocityOffset", -ed)
+
+    @staticmethod
+    def _predicted(q, v, a, h, i0, i1) -> float:
+        """The flank approach q[i0] - q[i1] predicted to the end of the step."""
+        return q[i0] - q[i1] + h * (v[i0] - v[i1]) + 0.5 * h * h * (a[i0] - a[i1])

@@ -55,6 +55,7 @@ class StepUpdater:
         self.stop_requested = False
         self._in_step = False
         self._state = None
+        self._acceleration = None
 
     def add(self, function) -> None:
         """Register ``function(mbs, t_end, h)``; called in registration order.
@@ -72,12 +73,12 @@ class StepUpdater:
 
     def __call__(self, mbs, t) -> bool:
         h = t - mbs.systemData.GetTime(exu.ConfigurationType.StartOfStep)
-        self._in_step, self._state = True, None
+        self._in_step, self._state, self._acceleration = True, None, None
         try:
             for f in self._functions:
                 f(mbs, t, h)
         finally:
-            self._in_step, self._state = False, None
+            self._in_step, self._state, self._acceleration = False, None, None
         return not self.stop_requested
 
     def start_of_step_state(self, mbs):
@@ -89,6 +90,14 @@ class StepUpdater:
             sd, C = mbs.systemData, exu.ConfigurationType.StartOfStep
             self._state = (sd.GetODE2Coordinates(C), sd.GetODE2Coordinates_t(C))
         return self._state
+
+    def start_of_step_acceleration(self, mbs):
+        """All ODE2 accelerations at the start of the step, read once per step; None outside a step."""
+        if not self._in_step:
+            return None
+        if self._acceleration is None:
+            self._acceleration = mbs.systemData.GetODE2Coordinates_tt(exu.ConfigurationType.StartOfStep)
+        return self._acceleration
 
     def refresh(self, mbs, configuration=None) -> None:
         """Evaluate all connector laws at the given configuration (default:

@@ -297,9 +297,11 @@ def test_tvms_spectrum_peak_at_mesh_frequency(rpm):
 def test_stiffness_follows_actual_pinion_angle():
     """(iv) accelerating pinion (unbalanced torque): the stiffness used in
     each step equals k(theta1(t_end)) of the *actual* pinion angle at the end
-    of the step (prediction error O(h^2 dw/dt)), not k(w0 t)."""
+    of the step (prediction error O(h^2 dw/dt)), not k(w0 t). Read from the springs' stiffness, i.e.
+    of the implicit form ("step-implicit"; the default "step" holds k0 there and the rest in the
+    offset, tests/connectors/test_mesh_split.py)."""
     law = MeshLaw(k0=9.3e8, z_pinion=Z1, cos_coeffs=(1.5e8,), sin_coeffs=(5e7,), damping=C_MESH)
-    m = build_pair(law, torque=0.0, speed=W_2000)
+    m = build_pair(law, method="step-implicit", torque=0.0, speed=W_2000)
     mbs = m["mbs"]
     mbs.AddLoad(LoadTorqueVector(markerNumber=m["marker0"], loadVector=[0, 0, 3000.0]))
     mbs.Assemble()

@@ -49,23 +49,25 @@ def test_flank_expressions_equal_python_law():
 
 @pytest.mark.parametrize("contact", [False, True])
 def test_symbolic_mesh_matches_step_path(contact):
-    """The C++ law ('symbolic') and the per-step Python parameter path ('step') give the same
-    mesh force history (max difference < 1e-5 of the RMS, the Newton tolerance), with TVMS and mesh
-    error, linear law and contact law (the flanks separate); both within 1 % of the RMS of the
-    per-iteration Python law."""
+    """The C++ law ('symbolic') and the per-step Python parameter path of the same implicit law
+    ('step-implicit') give the same mesh force history (max difference < 1e-5 of the RMS, the Newton
+    tolerance), with TVMS and mesh error, linear law and contact law (the flanks separate); they and
+    the default split path ('step', gears.step_update.SplitMeshStepUpdate) within 1 % of the RMS of
+    the per-iteration Python law."""
     err = 4 * T / RB1 / 9.3e8 if contact else 5e-6
     law = dataclasses.replace(LAW, error_amplitude=err, contact_loss=contact)
     lin = build_pair(dataclasses.replace(law, contact_loss=False), torque=T, lock_gear=True)
     F = {}
-    for method in ("step", "symbolic", "python"):
+    for method in ("step", "step-implicit", "symbolic", "python"):
         m = build_pair(law, method=method, torque=T, lock_gear=True)
         start_from_static(m, lin)
         F[method] = run(m, 12 / 1100.0)[1]
-    rms = np.std(F["step"])
+    rms = np.std(F["step-implicit"])
     if contact:
         assert np.mean(F["symbolic"] == 0.0) > 0.01  # the flanks really separate
-    assert np.max(np.abs(F["symbolic"] - F["step"])) < 1e-5 * rms
-    assert np.max(np.abs(F["symbolic"] - F["python"])) < 0.01 * np.std(F["python"])
+    assert np.max(np.abs(F["symbolic"] - F["step-implicit"])) < 1e-5 * rms
+    for method in ("symbolic", "step"):
+        assert np.max(np.abs(F[method] - F["python"])) < 0.01 * np.std(F["python"]), method
 
 
 @pytest.mark.parametrize("angle_based, node_type", [(False, "EP"), (True, "EP"), (True, "Rxyz")])

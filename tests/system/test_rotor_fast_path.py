@@ -28,7 +28,8 @@ from exudyn_model.system.simulate import run  # noqa: E402
 T_END = 0.01
 
 
-VARIANTS = {"fast": ("step", True, True), "old": ("step", False, False), "symbolic": ("symbolic", True, True)}
+VARIANTS = {"fast": ("step", True, True), "old": ("step", False, False), "symbolic": ("symbolic", True, True),
+            "implicit": ("step-implicit", True, True)}
 
 
 def _run(variant: str):
@@ -92,14 +93,29 @@ def test_fast_path_has_no_rigid_bodies(runs):
 
 def test_symbolic_laws_equal_the_parameter_path_in_the_train(runs):
     """LAW_METHOD "symbolic" (mesh k, e, de/dt and the ripple factors as symbolic variables of
-    symbolic connector laws) against the default per-step parameter writes: the same numbers
-    enter the same laws, so mesh and bearing forces agree to the Newton tolerance (1e-5 of the
-    fluctuation; measured ~1e-8)."""
-    (_, sym), (_, ref) = runs["symbolic"], runs["fast"]
+    symbolic connector laws) against the per-step parameter writes of the same implicit law
+    ("step-implicit"): the same numbers enter the same laws, so mesh and bearing forces agree to the
+    Newton tolerance (1e-5 of the fluctuation; measured ~1e-8)."""
+    (_, sym), (_, ref) = runs["symbolic"], runs["implicit"]
     for key in ref.signals:
         if key.startswith(("mesh:", "bearing:")) and key.endswith(("force", "Fx", "Fy", "Fz")):
             if np.std(ref[key]) > 1.0:
                 assert _rel(ref[key], sym[key]) < 1e-5, key
+
+
+def test_split_mesh_stiffness_equals_the_implicit_law_in_the_train(runs):
+    """The default "step" (gears.step_update.SplitMeshStepUpdate: the TVMS's varying part explicit)
+    against "step-implicit": mesh forces within 0.1 % of their RMS (the issue's bound; measured 0.014 /
+    0.068 % over 40 ms, against 0.9 / 5.7 % for halving h), bearing forces within 1 % of their
+    fluctuation, and fewer Newton iterations (measured 1.61 instead of 2.27 per step)."""
+    (_, split), (_, ref) = runs["fast"], runs["implicit"]
+    for pair in ("pair1", "pair2"):
+        a, b = ref[f"mesh:{pair}:force"], split[f"mesh:{pair}:force"]
+        assert np.sqrt(np.mean((a - b) ** 2)) < 1e-3 * np.sqrt(np.mean(a ** 2)), pair
+    for key in ref.signals:
+        if key.startswith("bearing:") and np.std(ref[key]) > 1.0:
+            assert _rel(ref[key], split[key]) < 1e-2, key
+    assert split.meta["newton"]["iterations_per_step"] < ref.meta["newton"]["iterations_per_step"] - 0.3
 
 
 @pytest.mark.parametrize("omega", [0.0, 300.0])
