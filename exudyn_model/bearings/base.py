@@ -64,9 +64,20 @@ def ground_marker(mbs, position) -> int:
     return mbs.AddMarker(MarkerBodyPosition(bodyNumber=og))
 
 
+# the ripple update holds r(phi) over several time steps, evaluated at the hold's middle, while the highest
+# harmonic's phase moves by at most RIPPLE_HOLD_PHASE [rad] from there (at most RIPPLE_MAX_HOLD steps): the
+# default train at 2000 r/min holds 4 steps (40 us, 1/117 of the ball-pass period); the bearing forces stay
+# within 0.3 % of their fluctuation of a per-step update, the mesh forces within 0.003 % of their RMS
+# (docs/performance.md, "Rotor hot path, round 2"; halving h changes the bearing forces by 12 %)
+RIPPLE_HOLD_PHASE = 0.05
+RIPPLE_MAX_HOLD = 8
+
+
 class RippleUpdate:
-    """Per-step ripple update of a bearing's stiffness and damping at the
-    predicted end-of-step ball-pass phase (law in exudyn_model.bearings.law)."""
+    """Ripple update of a bearing's stiffness and damping at the predicted ball-pass phase (law in
+    exudyn_model.bearings.law): once per time step in a static solve or a refresh; in a time integration
+    held over n steps (n from RIPPLE_HOLD_PHASE and the phase rate, 1 <= n <= RIPPLE_MAX_HOLD) and
+    evaluated at the middle of the hold (the midpoint rule: its error in the mean force is second order)."""
 
     def __init__(self, mbs, bearing: Bearing, springs, spin_node):
         law = bearing.law
@@ -75,6 +86,9 @@ class RippleUpdate:
         self.harm = list(enumerate(zip(law.ripple_amplitudes, law.ripple_phases), start=1))
         self.f_bp, self.order = law.ball_pass_frequency, law.ball_pass_order
         self.reader = SpinReader(mbs, spin_node) if self.order > 0 else None
+        self.n_max = max(1, len(self.harm))
+        self.hold_left = 0  # steps of the current hold still to come
+        self.hold_steps = 1  # length of the last hold (for tests and reports)
 
     def phase0(self, mbs):
         """Ripple phase of the initial configuration (from node parameters,
@@ -88,6 +102,7 @@ class RippleUpdate:
 
     def refresh(self, mbs, configuration):
         """Set the parameters for the state of ``configuration`` (no prediction)."""
+        self.hold_left = 0
         if self.reader is None:
             self.apply(mbs, 2.0 * math.pi * self.f_bp * mbs.systemData.GetTime(configuration))
         else:
@@ -109,16 +124,29 @@ class RippleUpdate:
             mbs.SetObjectParameter(o, "stiffness", [r * k[0], r * k[1], r * k[2]])
             mbs.SetObjectParameter(o, "damping", [r * c[0], r * c[1], r * c[2]])
 
+    def hold(self, h: float, rate: float) -> int:
+        """Steps to hold r at the phase rate `rate` [rad/s] and step h [s] (module constants)."""
+        step = abs(rate) * h * self.n_max
+        if step <= 0:
+            return RIPPLE_MAX_HOLD
+        return max(1, min(RIPPLE_MAX_HOLD, int(1 + 2 * RIPPLE_HOLD_PHASE / step)))
+
     def __call__(self, mbs, t, h):
+        if self.hold_left > 0:
+            self.hold_left -= 1
+            return
         if self.reader is None:
-            phase = 2.0 * math.pi * self.f_bp * t
+            rate = 2.0 * math.pi * self.f_bp
+            th0 = 2.0 * math.pi * self.f_bp * (t - h)  # phase at the start of the step
         else:
             th, w = self.reader.angle_rate(mbs)
-            dth = h * w
-            if abs(self.order * dth) > 0.5 * math.pi:  # not a resolved time step (static solve)
-                dth = 0.0
-            phase = self.order * (th + dth)
-        self.apply(mbs, phase)
+            rate, th0 = self.order * w, self.order * th
+        if h <= 0 or abs(rate * h) > 0.5 * math.pi:  # not a resolved time step (a static solve)
+            self.apply(mbs, th0 if self.reader is not None else 2.0 * math.pi * self.f_bp * t)
+            return
+        n = self.hold(h, rate)
+        self.hold_steps, self.hold_left = n, n - 1
+        self.apply(mbs, th0 + rate * h * (1 + 0.5 * (n - 1)))  # the end times of the n steps: their middle
 
 
 class SymbolicRipple(RippleUpdate):

@@ -47,7 +47,9 @@ class MeshStepUpdate:
         self.coast_aux = mesh.coast_aux_nodes
         self.open_gap = law.contact_smoothing + 2 * law.error_amplitude + COAST_SKIP_MARGIN
         self._coast_index = None
+        self._coast_on = None  # the coast spring's activeConnector as last set here (None: not known)
         self._updater = None
+        self.omega = 0.0
 
     def coefficients(self, mbs, h, configuration=None):
         """(k, e, de/dt) at the predicted end-of-step pinion roll angle (law module)."""
@@ -70,7 +72,7 @@ class MeshStepUpdate:
         upd = self._updater if self._updater is not None else step_updater(mbs)
         self._updater = upd
         state = upd.start_of_step_state(mbs)
-        if state is None or h <= 0:
+        if state is None or h <= 0 or abs(self.z * h * self.omega) > 0.5 * math.pi:  # not a resolved step
             return False
         if self._coast_index is None:
             self._coast_index = tuple(mbs.GetNodeODE2Index(n) for n in self.coast_aux)
@@ -78,9 +80,19 @@ class MeshStepUpdate:
         i0, i1 = self._coast_index
         return q[i0] - q[i1] + h * (v[i0] - v[i1]) - (self.b - e) < -self.open_gap
 
+    def switch_coast(self, mbs, on: bool) -> None:
+        """The coast spring's activeConnector, written when it changes: off while the flank is far open
+        (coast_far_open; it would push 0 N), which spares Exudyn its law in every Newton iteration."""
+        if self.coast is not None and self._coast_on is not on:
+            mbs.SetObjectParameter(self.coast, "activeConnector", on)
+            self._coast_on = on
+
     def __call__(self, mbs, t, h, configuration=None):
         k, e, ed = self.coefficients(mbs, h, configuration)
-        self.set(mbs, k, e, ed, coast=configuration is not None or not self.coast_far_open(mbs, h, e))
+        far = configuration is None and self.coast_far_open(mbs, h, e)
+        if configuration is None and h > 0 and abs(self.z * h * self.omega) <= 0.5 * math.pi:
+            self.switch_coast(mbs, not far)  # in a resolved time step only (a static solve sets it itself)
+        self.set(mbs, k, e, ed, coast=not far)
 
     def set(self, mbs, k, e, ed, coast=True):
         set_ = mbs.SetObjectParameter
@@ -96,6 +108,7 @@ class MeshStepUpdate:
 
     def refresh(self, mbs, configuration):
         """Set the parameters for the state of ``configuration`` (no prediction)."""
+        self._coast_on = None  # the static preload switches the coast flank itself (gears.mesh.linear_for_static)
         self(mbs, 0.0, 0.0, configuration)
 
 
@@ -162,7 +175,9 @@ class SplitMeshStepUpdate(MeshStepUpdate):
         set_(self.spring, "offset", e - dk * self._ramp(self._predicted(q, v, a, h, i0, i1) - e))
         if self.er > 0:
             set_(self.spring, "velocityOffset", ed)
-        if self.coast is None or self.coast_far_open(mbs, h, e):
+        far = self.coast_far_open(mbs, h, e)
+        self.switch_coast(mbs, not far)
+        if self.coast is None or far:
             return
         i0, i1 = self._coast_index
         gap = self.b - e

@@ -463,10 +463,18 @@ def test_bearing_global_axes_and_tilt_while_spinning():
     assert mbs.GetNodeOutput(n, OV.Coordinates)[5] > 6.0  # really spun > 1 rev
 
 
-def test_bearing_ripple_time_and_angle():
+@pytest.mark.parametrize("max_hold", [1, None])
+def test_bearing_ripple_time_and_angle(monkeypatch, max_hold):
     """(vi) ripple r = 1 + sum a_n cos(n phi + psi_n): time-based phase
     2 pi f_bp t and angle-based phase order * theta (Euler-parameter node,
-    unwrapped) - the applied stiffness per step equals k r(phi(t_end))."""
+    unwrapped) - the applied stiffness per step equals k r(phi(t_end)), with
+    bearings.base.RIPPLE_MAX_HOLD = 1; with the default hold of n steps, r(phi)
+    at the middle of the hold's end times (the free rotor spins at constant speed,
+    so the predicted phase is the exact one)."""
+    import exudyn_model.bearings.base as bb
+
+    if max_hold is not None:
+        monkeypatch.setattr(bb, "RIPPLE_MAX_HOLD", max_hold)
     for angle_based in (False, True):
         SC = exu.SystemContainer()
         mbs = SC.AddSystem()
@@ -487,10 +495,18 @@ def test_bearing_ripple_time_and_angle():
         mbs.SolveDynamic(settings(0.01), autoAssemble=False)
         rec = np.array(rec)
         assert rec[-1, 1] == pytest.approx(W_2000 * 0.01, rel=1e-6)  # unwrapped, > 3 turns
-        phi = 6.4 * rec[:, 1] if angle_based else 2 * math.pi * 213.0 * rec[:, 0]
+        n = br.ripple.hold_steps
+        assert n == (1 if max_hold == 1 else 4)  # 1 + 2 * 0.05 / (1340 rad/s * 1e-5 s * 2 harmonics) = 4.7
+        h = 1e-5
+        k = np.round(rec[:, 0] / h).astype(int)  # step number (0: the initial state's record)
+        first = ((k - 1) // n) * n + 1  # the step that starts each step's hold
+        t_mid = (first + 0.5 * (n - 1)) * h  # the middle of the hold's end times
+        th_mid = np.interp(t_mid, rec[:, 0], rec[:, 1], right=np.nan)
+        keep = np.isfinite(th_mid) & (k > 0)  # the last hold may reach past the end
+        phi = 6.4 * th_mid if angle_based else 2 * math.pi * 213.0 * t_mid
         r = ripple_factor(law, phi)
-        np.testing.assert_allclose(rec[:, 2], 3e8 * r, rtol=1e-9 if not angle_based else 1e-6)
-        np.testing.assert_allclose(rec[:, 4], 1e8 * r, rtol=1e-9 if not angle_based else 1e-6)
+        np.testing.assert_allclose(rec[keep, 2], 3e8 * r[keep], rtol=1e-9 if not angle_based else 1e-6)
+        np.testing.assert_allclose(rec[keep, 4], 1e8 * r[keep], rtol=1e-9 if not angle_based else 1e-6)
 
 
 def test_tilt_needs_axis_markers():

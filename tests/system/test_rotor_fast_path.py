@@ -14,6 +14,7 @@ import pytest
 
 exu = pytest.importorskip("exudyn")
 
+import exudyn_model.bearings.base as bearing_base  # noqa: E402
 import exudyn_model.engine.drive as drive  # noqa: E402
 from exudyn_model.config import parts as tp  # noqa: E402
 from exudyn_model.config.params import load_train  # noqa: E402
@@ -29,17 +30,19 @@ T_END = 0.01
 
 
 VARIANTS = {"fast": ("step", True, True), "old": ("step", False, False), "symbolic": ("symbolic", True, True),
-            "implicit": ("step-implicit", True, True)}
+            "implicit": ("step-implicit", True, True), "perstep": ("step", True, True)}
 
 
 def _run(variant: str):
-    saved = build.LAW_METHOD, build.FOLD_GEARS, drive.CONSTANT_MASS_ENGINE
+    saved = build.LAW_METHOD, build.FOLD_GEARS, drive.CONSTANT_MASS_ENGINE, bearing_base.RIPPLE_MAX_HOLD
     build.LAW_METHOD, build.FOLD_GEARS, drive.CONSTANT_MASS_ENGINE = VARIANTS[variant]
+    if variant == "perstep":  # the bearing ripple updated in every step
+        bearing_base.RIPPLE_MAX_HOLD = 1
     try:
         model = build.build_train(load_train(), ModelOptions(shafts="rotor"))
         return model, run(model, SolverSettings(t_end=T_END), progress=False)
     finally:
-        build.LAW_METHOD, build.FOLD_GEARS, drive.CONSTANT_MASS_ENGINE = saved
+        build.LAW_METHOD, build.FOLD_GEARS, drive.CONSTANT_MASS_ENGINE, bearing_base.RIPPLE_MAX_HOLD = saved
 
 
 @pytest.fixture(scope="module")
@@ -101,6 +104,21 @@ def test_symbolic_laws_equal_the_parameter_path_in_the_train(runs):
         if key.startswith(("mesh:", "bearing:")) and key.endswith(("force", "Fx", "Fy", "Fz")):
             if np.std(ref[key]) > 1.0:
                 assert _rel(ref[key], sym[key]) < 1e-5, key
+
+
+def test_held_bearing_ripple_equals_the_per_step_ripple_in_the_train(runs):
+    """The ripple held over 4 steps at the hold's middle (bearings.base.RippleUpdate) against an update in
+    every step: mesh forces within 0.01 % of their RMS, bearing forces within 1 % of their fluctuation
+    (measured 0.003 % and 0.27 % over 40 ms; halving h changes the bearing forces by 12 %)."""
+    (_, held), (_, ref) = runs["fast"], runs["perstep"]
+    for pair in ("pair1", "pair2"):
+        a, b = ref[f"mesh:{pair}:force"], held[f"mesh:{pair}:force"]
+        assert np.sqrt(np.mean((a - b) ** 2)) < 1e-4 * np.sqrt(np.mean(a ** 2)), pair
+    worst = 0.0
+    for key in ref.signals:
+        if key.startswith("bearing:") and np.std(ref[key]) > 1.0:
+            worst = max(worst, _rel(ref[key], held[key]))
+    assert 0.0 < worst < 1e-2  # the hold does change them, a little
 
 
 def test_split_mesh_stiffness_equals_the_implicit_law_in_the_train(runs):
