@@ -21,6 +21,9 @@ from exudyn_model.physics.fourier_table import FourierTable
 # which its per-step writes are skipped (an open coast flank pushes with exactly 0 N); 50 um covers any Newton
 # correction of the predicted approach (h^2 |a| <= 1e-5 m even at 1e5 m/s^2, h = 1e-5 s)
 COAST_SKIP_MARGIN = 50e-6
+# [m] beyond the contact smoothing: a drive flank predicted this far in contact gets its de/dt folded into the
+# offset (SplitMeshStepUpdate; exact in the linear zone, which it cannot leave within a step: h |p'| < 1e-6 m)
+FOLD_MARGIN = 5e-6
 
 
 def stiffness_table(law: MeshLaw):
@@ -142,6 +145,8 @@ class SplitMeshStepUpdate(MeshStepUpdate):
         self.aux = mesh.aux_nodes
         self._index = None
         self._split = False  # True while the springs hold k0 (the split form)
+        self.c = law.damping
+        self._folded = None  # True while the drive flank's de/dt is folded into its offset
 
     def _ramp(self, p: float) -> float:
         return contact_ramp_scalar(p, self.w) if self.contact else p
@@ -160,7 +165,7 @@ class SplitMeshStepUpdate(MeshStepUpdate):
             # springs), whose static equilibrium needs no outer iteration; the split starts with the first
             # resolved time step, which gives the same force at the state it starts from
             MeshStepUpdate.set(self, mbs, k, e, ed)
-            self._split = False
+            self._split, self._folded = False, None
             return
         q, v = state
         a = upd.start_of_step_acceleration(mbs)
@@ -170,11 +175,22 @@ class SplitMeshStepUpdate(MeshStepUpdate):
             for spring in (self.spring, self.coast):
                 if spring is not None:
                     set_(spring, "stiffness", self.k0)
-            self._split = True
+            self._split, self._folded = True, None
         i0, i1 = self._index
-        set_(self.spring, "offset", e - dk * self._ramp(self._predicted(q, v, a, h, i0, i1) - e))
+        p = self._predicted(q, v, a, h, i0, i1) - e
+        off = e - dk * self._ramp(p)
         if self.er > 0:
-            set_(self.spring, "velocityOffset", ed)
+            # firmly in contact (p* beyond the smoothing zone by FOLD_MARGIN) the law is k0 (u - off) + c (v - ed),
+            # the same as k0 (u - off - c ed / k0) + c v: one write instead of two
+            fold = self.contact and p > self.w + FOLD_MARGIN or not self.contact
+            if fold:
+                off += self.c * ed / self.k0
+            if fold != self._folded:
+                set_(self.spring, "velocityOffset", 0.0)
+            if not fold:
+                set_(self.spring, "velocityOffset", ed)
+            self._folded = fold
+        set_(self.spring, "offset", off)
         far = self.coast_far_open(mbs, h, e)
         self.switch_coast(mbs, not far)
         if self.coast is None or far:
