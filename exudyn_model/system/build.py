@@ -85,6 +85,14 @@ MESH_ERROR_TOLERANCE = {"tolerance": "f_i'", "edition": "1995", "combination": "
 # symbolic (C++) connector laws (gears.symbolic_law, bearings.base.SymbolicRipple), "python" (meshes only) =
 # the per-Newton-iteration Python reference (docs/performance.md, "rotor hot path")
 LAW_METHOD = "step"
+
+
+def mesh_method(options) -> str:
+    """The gear-mesh connector's method for these options: LAW_METHOD, except that the split mesh stiffness
+    ("step", gears.step_update.SplitMeshStepUpdate) gives way to the implicit one ("step-implicit") with FFRF
+    shafts: there it saves no Newton iteration (the rotating frame's Jacobian ageing dominates, 3.76 per step
+    either way) and moves pair 2 by 0.2 % of its RMS force (docs/performance.md)."""
+    return "step-implicit" if LAW_METHOD == "step" and options.shafts == "ffrf" else LAW_METHOD
 # rotor shafts: fold the gears into the shafts' constant matrices (gears.hub.fold_gear_into_rotor)
 FOLD_GEARS = True
 
@@ -152,7 +160,7 @@ def build_train(train: TrainParams, options: ModelOptions = ModelOptions(), prog
                       contact_smoothing=options.contact_smoothing)
         geo = MeshGeometry(pair.pinion.base_radius, pair.gear.base_radius, pair.working_pressure_angle,
                            drive_sense=op.pairs[spec.name].drive_sense)
-        mesh = add_gear_mesh(mbs, gp_.node, gg_.node, law, geo, method=LAW_METHOD)
+        mesh = add_gear_mesh(mbs, gp_.node, gg_.node, law, geo, method=mesh_method(options))
         model.meshes[spec.name] = mesh
         for key, sn in add_mesh_sensors(mbs, mesh).items():
             model.sensors[f"mesh:{spec.name}:{key}"] = sn
