@@ -21,9 +21,6 @@ from exudyn_model.physics.fourier_table import FourierTable
 # which its per-step writes are skipped (an open coast flank pushes with exactly 0 N); 50 um covers any Newton
 # correction of the predicted approach (h^2 |a| <= 1e-5 m even at 1e5 m/s^2, h = 1e-5 s)
 COAST_SKIP_MARGIN = 50e-6
-# [m] beyond the contact smoothing: a drive flank predicted this far in contact gets its de/dt folded into the
-# offset (SplitMeshStepUpdate; exact in the linear zone, which it cannot leave within a step: h |p'| < 1e-6 m)
-FOLD_MARGIN = 5e-6
 
 
 def stiffness_table(law: MeshLaw):
@@ -65,6 +62,11 @@ class MeshStepUpdate:
             return k, self.er * math.sin(x + self.phi), self.er * self.z * w * math.cos(x + self.phi)
         return k, 0.0, 0.0
 
+    def resolved(self, h) -> bool:
+        """True for a resolved time step of size h [s] (after coefficients(): a static solve's load step
+        would advance the mesh phase by more than a quarter cycle, gears.law._prediction)."""
+        return h > 0 and abs(self.z * h * self.omega) <= 0.5 * math.pi
+
     def coast_far_open(self, mbs, h, e) -> bool:
         """True inside a time step if the coast flank stays open whatever its (not rewritten) offset:
         its predicted penetration delta_c + h delta_c' - (b - e) is below -(w + 2 e_r + margin). Its
@@ -75,7 +77,7 @@ class MeshStepUpdate:
         upd = self._updater if self._updater is not None else step_updater(mbs)
         self._updater = upd
         state = upd.start_of_step_state(mbs)
-        if state is None or h <= 0 or abs(self.z * h * self.omega) > 0.5 * math.pi:  # not a resolved step
+        if state is None or not self.resolved(h):
             return False
         if self._coast_index is None:
             self._coast_index = tuple(mbs.GetNodeODE2Index(n) for n in self.coast_aux)
@@ -93,7 +95,7 @@ class MeshStepUpdate:
     def __call__(self, mbs, t, h, configuration=None):
         k, e, ed = self.coefficients(mbs, h, configuration)
         far = configuration is None and self.coast_far_open(mbs, h, e)
-        if configuration is None and h > 0 and abs(self.z * h * self.omega) <= 0.5 * math.pi:
+        if configuration is None and self.resolved(h):
             self.switch_coast(mbs, not far)  # in a resolved time step only (a static solve sets it itself)
         self.set(mbs, k, e, ed, coast=not far)
 
@@ -145,8 +147,6 @@ class SplitMeshStepUpdate(MeshStepUpdate):
         self.aux = mesh.aux_nodes
         self._index = None
         self._split = False  # True while the springs hold k0 (the split form)
-        self.c = law.damping
-        self._folded = None  # True while the drive flank's de/dt is folded into its offset
 
     def _ramp(self, p: float) -> float:
         return contact_ramp_scalar(p, self.w) if self.contact else p
@@ -160,12 +160,12 @@ class SplitMeshStepUpdate(MeshStepUpdate):
         upd = self._updater if self._updater is not None else step_updater(mbs)
         self._updater = upd
         state = upd.start_of_step_state(mbs) if configuration is None else None
-        if state is None or h <= 0 or abs(self.z * h * self.omega) > 0.5 * math.pi:
+        if state is None or not self.resolved(h):
             # a refresh at a configuration or a static solve's load step: the implicit form (k itself in the
             # springs), whose static equilibrium needs no outer iteration; the split starts with the first
             # resolved time step, which gives the same force at the state it starts from
             MeshStepUpdate.set(self, mbs, k, e, ed)
-            self._split, self._folded = False, None
+            self._split = False
             return
         q, v = state
         a = upd.start_of_step_acceleration(mbs)
@@ -175,22 +175,11 @@ class SplitMeshStepUpdate(MeshStepUpdate):
             for spring in (self.spring, self.coast):
                 if spring is not None:
                     set_(spring, "stiffness", self.k0)
-            self._split, self._folded = True, None
+            self._split = True
         i0, i1 = self._index
-        p = self._predicted(q, v, a, h, i0, i1) - e
-        off = e - dk * self._ramp(p)
+        set_(self.spring, "offset", e - dk * self._ramp(self._predicted(q, v, a, h, i0, i1) - e))
         if self.er > 0:
-            # firmly in contact (p* beyond the smoothing zone by FOLD_MARGIN) the law is k0 (u - off) + c (v - ed),
-            # the same as k0 (u - off - c ed / k0) + c v: one write instead of two
-            fold = self.contact and p > self.w + FOLD_MARGIN or not self.contact
-            if fold:
-                off += self.c * ed / self.k0
-            if fold != self._folded:
-                set_(self.spring, "velocityOffset", 0.0)
-            if not fold:
-                set_(self.spring, "velocityOffset", ed)
-            self._folded = fold
-        set_(self.spring, "offset", off)
+            set_(self.spring, "velocityOffset", ed)
         far = self.coast_far_open(mbs, h, e)
         self.switch_coast(mbs, not far)
         if self.coast is None or far:
