@@ -23,6 +23,8 @@ Variants (the model switches of exudyn_model.system.build and exudyn_model.engin
   rotor-symripple the default with the bearing ripple as symbolic spring laws of one per-step variable
   rotor-implicit  the default with the mesh stiffness implicit (method "step-implicit": k(theta) written
                   into the springs; the default "step" splits it, gears.step_update.SplitMeshStepUpdate)
+  rotor-coupled   the default with the rotor shafts' modal coordinates eta of the reduction (the dense
+                  Craig-Bampton mass matrix; the default has eta' = eta + A s_b, shafts.rotor.DECOUPLE_INTERIOR)
   rigid           rigid shafts (rigid-dense: with EXUdense)
   ffrf            FFRF shafts
 """
@@ -44,6 +46,7 @@ import exudyn_model.engine.drive as drive  # noqa: E402
 from exudyn_model.config.params import load_train  # noqa: E402
 from exudyn_model.mbs.solve import Progress, solve_dynamic  # noqa: E402
 from exudyn_model.mbs.stepping import step_updater  # noqa: E402
+import exudyn_model.shafts.rotor as rotor  # noqa: E402
 import exudyn_model.system.build as build  # noqa: E402
 from exudyn_model.system.options import ModelOptions  # noqa: E402
 import exudyn_model.system.simulate as simulate  # noqa: E402
@@ -54,6 +57,7 @@ VARIANTS = {"rotor-unfolded": ("step", False, False, "rotor"), "rotor-foldonly":
             "rotor-oldlog": ("step", True, True, "rotor"), "rotor-frozen": ("step", True, True, "rotor"),
             "rotor-dense": ("step", True, True, "rotor"), "rotor-tol4": ("step", True, True, "rotor"),
             "rotor-symripple": ("step", True, True, "rotor"), "rotor-implicit": ("step-implicit", True, True, "rotor"),
+            "rotor-coupled": ("step", True, True, "rotor"),
             "rigid": ("step", True, True, "rigid"), "rigid-implicit": ("step-implicit", True, True, "rigid"),
             "rigid-dense": ("step", True, True, "rigid"), "ffrf": ("step", True, True, "ffrf")}
 # solver settings of the variants that differ from the defaults
@@ -64,14 +68,17 @@ SOLVER = {"rotor-dense": dict(linear_solver="dense"), "rotor-tol4": dict(relativ
 def build_variant(name: str, settings):
     """The default train built with the variant's switches (restored afterwards), preloaded."""
     law, fold, constant_mass, shafts = VARIANTS[name]
-    saved = build.LAW_METHOD, build.FOLD_GEARS, drive.CONSTANT_MASS_ENGINE, drive.SensorLogGovernor
+    saved = (build.LAW_METHOD, build.FOLD_GEARS, drive.CONSTANT_MASS_ENGINE, drive.SensorLogGovernor,
+             rotor.DECOUPLE_INTERIOR)
     build.LAW_METHOD, build.FOLD_GEARS, drive.CONSTANT_MASS_ENGINE = law, fold, constant_mass
     if name == "rotor-oldlog":
         drive.SensorLogGovernor = lambda mbs, *a, **k: drive.EngineAndGovernor(*a, **k)
+    rotor.DECOUPLE_INTERIOR = name != "rotor-coupled"
     try:
         model = build.build_train(load_train(), ModelOptions(shafts=shafts))
     finally:
-        build.LAW_METHOD, build.FOLD_GEARS, drive.CONSTANT_MASS_ENGINE, drive.SensorLogGovernor = saved
+        (build.LAW_METHOD, build.FOLD_GEARS, drive.CONSTANT_MASS_ENGINE, drive.SensorLogGovernor,
+         rotor.DECOUPLE_INTERIOR) = saved
     if name == "rotor-symripple":
         for bearing in model.bearings.values():
             symbolic_ripple(model.mbs, bearing)

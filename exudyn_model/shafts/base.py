@@ -41,7 +41,9 @@ class ShaftBody:
     frame: FFRF floating frame ("mean_axis" | "interface"; "" when rigid);
     mode_basis: the (3N x m) basis of the FFRF object (local displacements
     u = mode_basis q relative to the frame; None when rigid); seat_nodes: seat ->
-    Rxyz node of the seat masters ("rotor" only; a gear may sit on it directly).
+    Rxyz node of the seat masters ("rotor" only; a gear may sit on it directly);
+    interior_coupling: the A of a rotor shaft whose Exudyn modal coordinates are
+    eta' = eta + A s_b (exudyn_model.shafts.rotor.interior_decoupling; None: they are eta).
     """
 
     name: str
@@ -58,3 +60,18 @@ class ShaftBody:
     frame: str = ""
     mode_basis: np.ndarray | None = None
     seat_nodes: dict = field(default_factory=dict)
+    interior_coupling: np.ndarray | None = None
+
+    def reduction_coordinates(self, s) -> np.ndarray:
+        """The shaft's coordinates as its reduction defines them from Exudyn's (rotor: [s_b, eta] from
+        [s_b, eta'], eta = eta' - A s_b; unchanged for other kinds or without interior_coupling);
+        s: (n,) or (n_samples, n) [SI]."""
+        s = np.array(s, float)
+        A = self.interior_coupling
+        if A is None:
+            return s
+        nb = A.shape[1]
+        if s.shape[-1] != nb + A.shape[0]:
+            raise ValueError(f"shaft {self.name!r}: coordinates of size {s.shape[-1]}, expected {nb + A.shape[0]}")
+        s[..., nb:] -= s[..., :nb] @ A.T
+        return s

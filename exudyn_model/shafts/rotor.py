@@ -42,6 +42,15 @@ exact rigid bodies on the seat nodes); (c) spin softening and centrifugal prestr
 FFRF body has the spin softening, not the prestress. tests/shafts/test_rotor_body.py
 measures the whole against the FFRF model and against the gyroscopic
 Timoshenko beam.
+
+Exudyn's modal coordinates are eta' = eta + A s_b with A = M_ii^-1 M_ib
+(:func:`interior_decoupling`; s_b the seat masters): an exact change of the
+interior coordinates that moves the Craig-Bampton mass coupling M_ib into the
+stiffness and damping matrices, so that M is block-diagonal (the seat block and
+M_ii) and its product with the accelerations, which Exudyn's sparse solver
+forms from triplets at every residual, has a few hundred instead of n^2 terms.
+K and D stay dense, as they were. ``ShaftBody.reduction_coordinates`` maps
+Exudyn's coordinates back to the reduction's [s_b, eta].
 """
 from __future__ import annotations
 
@@ -56,6 +65,13 @@ from fem.reduction import rigid_body_modes, rigid_map
 from fem.spin import gyroscopic_matrix, reduced_gyroscopic
 
 AXIS_TOLERANCE = 1e-9  # [m] seat centres must lie on the shaft axis (x = y = 0) within this
+# the rotor shafts' interior coordinates eta' = eta + A s_b that make the mass matrix block-diagonal (module
+# docstring; False: Exudyn's coordinates are the reduction's own, the model before 2026-12-18)
+DECOUPLE_INTERIOR = True
+# [-] entries of the block-diagonal mass matrix below this share of its largest are round-off of the shaft's
+# axisymmetry (x-y and seat-to-seat terms of a dense CB matrix, ~1e-17 relative) and are set to zero, so that
+# Exudyn's triplets hold only the physical terms
+MASS_ROUNDOFF = 1e-14
 
 
 def seat_coordinates(cb) -> tuple[np.ndarray, np.ndarray]:
@@ -135,6 +151,42 @@ def rotor_matrices(cb, gyroscopic_free=None, stiffness_scale: float = 1.0,
     return out
 
 
+def interior_decoupling(M, n_boundary: int) -> np.ndarray:
+    """A = M_ii^-1 M_ib (n_i x n_boundary) of a mass matrix partitioned after its first `n_boundary`
+    coordinates (the seat masters s_b; then the interior coordinates eta). The coordinates
+    [s_b, eta' = eta + A s_b], i.e. [s_b, eta] = T [s_b, eta'] with T = [[I, 0], [-A, I]], have the mass
+    matrix T^T M T = diag(M_bb - M_bi A, M_ii): the static condensation of the mass coupling (Guyan's
+    step applied to the mass instead of the stiffness)."""
+    M = np.asarray(M, float)
+    nb = int(n_boundary)
+    if M.ndim != 2 or M.shape[0] != M.shape[1] or not 0 < nb < M.shape[0]:
+        raise ValueError(f"interior_decoupling: need a square matrix with 0 < n_boundary < n, got shape "
+                         f"{M.shape} and n_boundary {n_boundary!r}")
+    return np.linalg.solve(M[nb:, nb:], M[nb:, :nb])
+
+
+def interior_transform(A) -> np.ndarray:
+    """T = [[I, 0], [-A, I]]: [s_b, eta] = T [s_b, eta'] for the A of :func:`interior_decoupling`."""
+    A = np.asarray(A, float)
+    ni, nb = A.shape
+    T = np.eye(nb + ni)
+    T[nb:, :nb] = -A
+    return T
+
+
+def decoupled_matrices(A, mass, others=()) -> tuple[np.ndarray, list[np.ndarray]]:
+    """(T^T M T with its off-diagonal blocks exactly zero and its round-off below MASS_ROUNDOFF removed,
+    [T^T X T for X in others]) for T = interior_transform(A)."""
+    T = interior_transform(A)
+    nb = A.shape[1]
+    Mt = T.T @ np.asarray(mass, float) @ T
+    Mt = 0.5 * (Mt + Mt.T)
+    Mt[:nb, nb:] = 0.0
+    Mt[nb:, :nb] = 0.0
+    Mt[np.abs(Mt) < MASS_ROUNDOFF * np.abs(Mt).max()] = 0.0
+    return Mt, [T.T @ np.asarray(X, float) @ T for X in others]
+
+
 def rotor_precompute(mesh, K, M, cb, *, density: float) -> dict[str, np.ndarray]:
     """`extra` product of fem.pipeline.reduce_shaft (bind `density` [kg/m^3]
     with functools.partial), in the free basis B = [rigid modes, Psi]:
@@ -156,7 +208,7 @@ def rotor_precompute(mesh, K, M, cb, *, density: float) -> dict[str, np.ndarray]
 
 
 def add_rotor_shaft(mbs, reduced: ReducedShaft, origin, *, omega: float = 0.0, stiffness_scale: float = 1.0,
-                    stiffness_damping: float = 3e-6, gravity=(0.0, 0.0, 0.0)):
+                    stiffness_damping: float = 3e-6, gravity=(0.0, 0.0, 0.0), decouple: bool | None = None):
     """Add one shaft as the rotor of Eq. (1) to `mbs`; returns a
     :class:`exudyn_model.shafts.base.ShaftBody` (kind "rotor") whose seat markers
     are node markers of the seat nodes (``seat_nodes``).
@@ -165,7 +217,9 @@ def add_rotor_shaft(mbs, reduced: ReducedShaft, origin, *, omega: float = 0.0, s
     spin [rad/s], also the steady spin Omega_0 of the gyroscopic and
     rotating-damping terms;
     stiffness_damping: beta [s] of D = beta K (the FFRF body's
-    stiffness-proportional damping); gravity: [m/s^2] (global vector).
+    stiffness-proportional damping); gravity: [m/s^2] (global vector);
+    decouple: Exudyn's modal coordinates eta' = eta + A s_b with the block-diagonal
+    mass matrix (module docstring; None: DECOUPLE_INTERIOR).
     """
     if not stiffness_damping >= 0:
         raise ValueError(f"stiffness_damping must be >= 0 s, got {stiffness_damping!r}")
@@ -177,13 +231,31 @@ def add_rotor_shaft(mbs, reduced: ReducedShaft, origin, *, omega: float = 0.0, s
                          "partial(rotor_precompute, density=...)}) (exudyn_model.shafts.reduce.reduce_train_shaft(..., "
                          "with_rotor=True))")
     mats = rotor_matrices(cb, ex["gyroscopic_free"], stiffness_scale, ex["rotation_generator_free"])
-    M, K = mats["mass"], mats["stiffness"]
-    D = stiffness_damping * K + omega * mats["gyroscopic"]
-    # body-frame damping beta K (s'_body) seen in the non-rotating frame: beta K (s' - Omega J s)
-    K = K - stiffness_damping * omega * (K @ mats["rotation_generator"])
     names = list(cb.interface_names)
+    nb = 6 * len(names)
+    # the spin-dependent terms as D = D_0 + Omega D_1, K = K_0 + Omega K_1 (for shafts.rotor_spin, which re-sets
+    # them at the measured spin during a run-up); the object holds them at Omega = omega. Body-frame damping
+    # beta K (s'_body) seen in the non-rotating frame: beta K (s' - Omega J s)
+    M = mats["mass"]
+    terms = {"D0": stiffness_damping * mats["stiffness"], "D1": mats["gyroscopic"], "K0": mats["stiffness"],
+             "K1": -stiffness_damping * (mats["stiffness"] @ mats["rotation_generator"])}
+    g = np.asarray(gravity, float)
+    force = np.zeros(len(M))
+    if np.any(g):  # gravity: M times the uniform translation field with acceleration g
+        a = np.zeros(len(M))
+        for j in range(len(names)):
+            a[6 * j:6 * j + 3] = g
+        force = M @ a
+    A = None
+    if (DECOUPLE_INTERIOR if decouple is None else decouple) and cb.n_eigen:
+        A = interior_decoupling(M, nb)
+        M, parts = decoupled_matrices(A, M, list(terms.values()))
+        terms = dict(zip(terms, parts))
+        force = interior_transform(A).T @ force
+    D = terms["D0"] + omega * terms["D1"]
+    K = terms["K0"] + omega * terms["K1"]
     body = ShaftBody(name=geom.name, kind="rotor", body=-1, frame_node=-1, modal_node=None, mass=cb.mass,
-                     polar_inertia=float(cb.inertia[2, 2]))
+                     polar_inertia=float(cb.inertia[2, 2]), interior_coupling=A)
     nodes = []
     for s in names:
         pos = origin + np.array([0.0, 0.0, geom.seat(s).z_center])
@@ -196,25 +268,18 @@ def add_rotor_shaft(mbs, reduced: ReducedShaft, origin, *, omega: float = 0.0, s
         body.seat_position_markers[s] = mbs.AddMarker(MarkerNodePosition(nodeNumber=nd))
         body.seat_positions[s] = pos
     if cb.n_eigen:
+        # eta' = eta + A s_b starts at A times the seats' initial spin rate (eta and s_b themselves at rest)
+        v_b = np.zeros(nb)
+        v_b[5::6] = float(omega)
+        v_eta = (A @ v_b).tolist() if A is not None else [0.0] * cb.n_eigen
         body.modal_node = mbs.AddNode(NodeGenericODE2(referenceCoordinates=[0.0] * cb.n_eigen,
                                                       initialCoordinates=[0.0] * cb.n_eigen,
-                                                      initialCoordinates_t=[0.0] * cb.n_eigen,
+                                                      initialCoordinates_t=v_eta,
                                                       numberOfODE2Coordinates=cb.n_eigen))
         nodes.append(body.modal_node)
-    g = np.asarray(gravity, float)
-    force = []
-    if np.any(g):  # gravity: M times the uniform translation field with acceleration g
-        a = np.zeros(len(M))
-        for j in range(len(names)):
-            a[6 * j:6 * j + 3] = g
-        force = (M @ a).tolist()
     body.body = mbs.AddObject(ObjectGenericODE2(nodeNumbers=nodes, massMatrix=M, stiffnessMatrix=K,
-                                                dampingMatrix=D, forceVector=force, name=geom.name,
-                                                visualization=VObjectGenericODE2(show=False)))
+                                                dampingMatrix=D, forceVector=force.tolist() if np.any(g) else [],
+                                                name=geom.name, visualization=VObjectGenericODE2(show=False)))
     body.frame_node = nodes[0]
-    # the spin-dependent terms as D = D_0 + Omega D_1, K = K_0 + Omega K_1 (for shafts.rotor_spin, which re-sets
-    # them at the measured spin during a run-up); the object holds them at Omega = omega
-    KJ = mats["stiffness"] @ mats["rotation_generator"]
-    body.spin_terms = {"omega": float(omega), "D0": stiffness_damping * mats["stiffness"], "D1": mats["gyroscopic"],
-                       "K0": mats["stiffness"], "K1": -stiffness_damping * KJ}
+    body.spin_terms = {"omega": float(omega), **terms}
     return body

@@ -170,6 +170,20 @@ def shaft_coordinates(model, mbs) -> dict[str, np.ndarray]:
     return out
 
 
+def interior_couplings(model, mbs) -> list:
+    """(seat ODE2 indices, modal ODE2 indices, A) of every rotor shaft with interior_coupling
+    (exudyn_model.shafts.rotor: Exudyn's modal coordinates eta' = eta + A s_b)."""
+    out = []
+    for body in (getattr(model, "shafts", {}) or {}).values():
+        A = getattr(body, "interior_coupling", None)
+        if A is None:
+            continue
+        nodes = [int(n) for n in mbs.GetObjectParameter(body.body, "nodeNumbers")]
+        idx_b = np.concatenate([_node_coordinates(mbs, nd) for nd in nodes[:-1]])
+        out.append((idx_b, _node_coordinates(mbs, nodes[-1]), np.asarray(A)))
+    return out
+
+
 def coordinate_kinds(mbs, n: int) -> np.ndarray:
     """Kind of each ODE2 coordinate (KINETIC_KINDS): from the Rxyz nodes, the rest "other"."""
     kinds = np.full(n, "other", dtype=object)
@@ -185,9 +199,11 @@ def _quadratic(Q, AQ):
     return np.real(np.einsum("ij,ij->j", Q.conj(), AQ))
 
 
-def energy_split(Q, K, M, parts, shafts, kinds) -> tuple[dict, dict]:
+def energy_split(Q, K, M, parts, shafts, kinds, couplings=()) -> tuple[dict, dict]:
     """(strain fractions {part: (n_modes,)}, kinetic fractions {kind: (n_modes,)}) of shapes Q
-    (n_ODE2, n_modes) (module docstring)."""
+    (n_ODE2, n_modes) (module docstring). couplings: (seat indices, modal indices, A) of the rotor
+    shafts whose Exudyn modal coordinates are eta' = eta + A s_b (:func:`interior_couplings`): the
+    kinetic split is per coordinate, so it is taken in the reduction's coordinates [s_b, eta]."""
     Ks = 0.5 * (K + K.T)
     total = _quadratic(Q, Ks @ Q)
     strain = {}
@@ -200,6 +216,11 @@ def energy_split(Q, K, M, parts, shafts, kinds) -> tuple[dict, dict]:
         strain[f"shaft:{name}"] = _quadratic(Q[idx], R @ Q[idx]) / total
     strain["other"] = 1.0 - sum(strain.values())
     MQ = M @ Q
+    if couplings:  # rotor shafts' eta' = eta + A s_b: the split in the reduction's coordinates (shafts.rotor)
+        Q, MQ = Q.copy(), MQ.copy()
+        for idx_b, idx_i, A in couplings:
+            Q[idx_i] -= A @ Q[idx_b]  # eta = eta' - A s_b
+            MQ[idx_b] += A.T @ MQ[idx_i]  # M q in those coordinates: T^-T (M q), T^-T = [[I, A^T], [0, I]]
     per = np.real(Q.conj() * MQ)
     kin_total = per.sum(axis=0)
     kinetic = {k: per[kinds == k].sum(axis=0) / kin_total for k in KINETIC_KINDS}
@@ -273,7 +294,8 @@ def linear_modes(model, f_min: float = 1.0, gyroscopic: bool = False, damped: bo
     keep = f >= f_min
     f, zeta, V = f[keep], zeta[keep], V[:, keep]
     Q = B @ V
-    strain, kinetic = energy_split(Q, K, M, parts, shaft_coordinates(model, mbs), coordinate_kinds(mbs, M.shape[0]))
+    strain, kinetic = energy_split(Q, K, M, parts, shaft_coordinates(model, mbs), coordinate_kinds(mbs, M.shape[0]),
+                                   interior_couplings(model, mbs))
     total = _quadratic(Q, 0.5 * (K + K.T) @ Q)
     mesh_energy = {}
     for name, mesh in (getattr(model, "meshes", {}) or {}).items():

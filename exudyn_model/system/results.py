@@ -160,6 +160,9 @@ def collect_results(model, settings, wall: float, completed: bool, stopped_at: f
     for key, sn in model.sensors.items():
         if isinstance(sn, list):  # a group of sensors, one 2-D signal (system.animation: shaft:<name>:q, ...)
             sig[key] = np.hstack([_resample(t, mbs.GetSensorStoredData(s)) for s in sn])
+            kind = key.split(":")
+            if kind[0] == "shaft" and kind[2] == "q" and kind[1] in model.shafts:  # in the reduction's coordinates
+                sig[key] = model.shafts[kind[1]].reduction_coordinates(sig[key])
             continue
         data = _resample(t, mbs.GetSensorStoredData(sn))
         kind = key.split(":")
