@@ -21,7 +21,9 @@ from exudyn_model.config.params import load_train  # noqa: E402
 from exudyn_model.gears.hub import add_gear  # noqa: E402
 from exudyn_model.mbs.solve import SolverSettings  # noqa: E402
 from exudyn_model.shafts.reduce import reduce_train_shaft  # noqa: E402
+import exudyn_model.shafts.rotor as rotor  # noqa: E402
 from exudyn_model.shafts.rotor import add_rotor_shaft  # noqa: E402
+from exudyn_model.system.animation import add_animation_sensors  # noqa: E402
 import exudyn_model.system.build as build  # noqa: E402
 from exudyn_model.system.options import ModelOptions  # noqa: E402
 from exudyn_model.system.simulate import run  # noqa: E402
@@ -30,19 +32,25 @@ T_END = 0.01
 
 
 VARIANTS = {"fast": ("step", True, True), "old": ("step", False, False), "symbolic": ("symbolic", True, True),
-            "implicit": ("step-implicit", True, True), "perstep": ("step", True, True)}
+            "implicit": ("step-implicit", True, True), "perstep": ("step", True, True),
+            "coupled": ("step", True, True)}
 
 
 def _run(variant: str):
-    saved = build.LAW_METHOD, build.FOLD_GEARS, drive.CONSTANT_MASS_ENGINE, bearing_base.RIPPLE_MAX_HOLD
+    saved = (build.LAW_METHOD, build.FOLD_GEARS, drive.CONSTANT_MASS_ENGINE, bearing_base.RIPPLE_MAX_HOLD,
+             rotor.DECOUPLE_INTERIOR)
     build.LAW_METHOD, build.FOLD_GEARS, drive.CONSTANT_MASS_ENGINE = VARIANTS[variant]
     if variant == "perstep":  # the bearing ripple updated in every step
         bearing_base.RIPPLE_MAX_HOLD = 1
+    if variant == "coupled":  # the rotor shafts' modal coordinates as the reduction has them
+        rotor.DECOUPLE_INTERIOR = False
     try:
         model = build.build_train(load_train(), ModelOptions(shafts="rotor"))
+        add_animation_sensors(model)  # the shafts' coordinates too (shaft:<name>:q)
         return model, run(model, SolverSettings(t_end=T_END), progress=False)
     finally:
-        build.LAW_METHOD, build.FOLD_GEARS, drive.CONSTANT_MASS_ENGINE, bearing_base.RIPPLE_MAX_HOLD = saved
+        (build.LAW_METHOD, build.FOLD_GEARS, drive.CONSTANT_MASS_ENGINE, bearing_base.RIPPLE_MAX_HOLD,
+         rotor.DECOUPLE_INTERIOR) = saved
 
 
 @pytest.fixture(scope="module")
@@ -80,6 +88,31 @@ def test_fast_path_mesh_and_bearing_forces_equal_the_old_path(runs):
         rel[key] = _rel(old[key][:-1], new[key][:-1])  # the old log had no sample for the final state
     assert max(v for k, v in rel.items() if k.startswith("B")) < 1e-2, rel
     assert max(rel[k] for k in ("engine:torque", "coupling:Fx", "coupling:Fy")) < 1e-3, rel
+
+
+def test_decoupled_interior_coordinates_equal_the_reduction_coordinates_in_the_train(runs):
+    """The rotor shafts' eta' = eta + A s_b (shafts.rotor.DECOUPLE_INTERIOR, the default) against the
+    reduction's own eta: an exact change of coordinates, so the results agree to the Newton tolerance:
+    the mesh forces to 1e-5 of their RMS, the bearing forces to 1e-3 of their fluctuation (measured
+    <= 5e-6 and 1.3e-4 over 40 ms), and the recorded shaft coordinates (mapped back, system.results):
+    the modal ones to 1e-4 of their largest value, the seats' (with the spin angles) to 1e-8
+    (measured 1.8e-5 and 1.4e-9 over 10 ms)."""
+    (_, new), (_, ref) = runs["fast"], runs["coupled"]
+    for pair in ("pair1", "pair2"):
+        a, b = ref[f"mesh:{pair}:force"], new[f"mesh:{pair}:force"]
+        assert np.sqrt(np.mean((a - b) ** 2)) < 1e-5 * np.sqrt(np.mean(a ** 2)), pair
+    worst = 0.0
+    for key in ref.signals:
+        if key.startswith("bearing:") and np.std(ref[key]) > 1.0:
+            worst = max(worst, _rel(ref[key], new[key]))
+    assert worst < 1e-3, worst
+    for name in ("input", "intermediate", "output"):
+        a, b = ref[f"shaft:{name}:q"], new[f"shaft:{name}:q"]
+        nb = 6 * len(runs["fast"][0].shafts[name].seat_nodes)
+        eta = np.abs(a[:, nb:]).max()
+        assert eta > 1e-7  # the modes are excited
+        assert np.abs(a[:, nb:] - b[:, nb:]).max() < 1e-4 * eta, (name, np.abs(a[:, nb:] - b[:, nb:]).max() / eta)
+        assert np.abs(a[:, :nb] - b[:, :nb]).max() < 1e-8 * np.abs(a[:, :nb]).max(), name
 
 
 def test_fast_path_has_no_rigid_bodies(runs):
