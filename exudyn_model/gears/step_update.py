@@ -148,18 +148,13 @@ class SplitMeshStepUpdate(MeshStepUpdate):
         self._index = None
         self._split = False  # True while the springs hold k0 (the split form)
 
-    def _ramp(self, p: float) -> float:
-        return contact_ramp_scalar(p, self.w) if self.contact else p
-
     def __call__(self, mbs, t, h, configuration=None):
-        k, e, ed = self.coefficients(mbs, h, configuration)
-        if self._index is None:
-            self._index = tuple(mbs.GetNodeODE2Index(n) for n in self.aux)
-            if self.coast is not None:
-                self._coast_index = tuple(mbs.GetNodeODE2Index(n) for n in self.coast_aux)
         upd = self._updater if self._updater is not None else step_updater(mbs)
         self._updater = upd
         state = upd.start_of_step_state(mbs) if configuration is None else None
+        if state is None or not self._index:
+            self._indices(mbs)
+        k, e, ed = self.coefficients(mbs, h, configuration)
         if state is None or not self.resolved(h):
             # a refresh at a configuration or a static solve's load step: the implicit form (k itself in the
             # springs), whose static equilibrium needs no outer iteration; the split starts with the first
@@ -167,6 +162,9 @@ class SplitMeshStepUpdate(MeshStepUpdate):
             MeshStepUpdate.set(self, mbs, k, e, ed)
             self._split = False
             return
+        # a time step: the start-of-step approach of each flank predicted to the step's end (_predicted),
+        # inline with local names (this runs once per mesh and step):
+        # p* = q[i0] - q[i1] + h (v[i0] - v[i1]) + h^2 / 2 (a[i0] - a[i1]) of the flank's aux coordinates
         q, v = state
         a = upd.start_of_step_acceleration(mbs)
         dk = (k - self.k0) / self.k0
@@ -177,20 +175,26 @@ class SplitMeshStepUpdate(MeshStepUpdate):
                     set_(spring, "stiffness", self.k0)
             self._split = True
         i0, i1 = self._index
-        set_(self.spring, "offset", e - dk * self._ramp(self._predicted(q, v, a, h, i0, i1) - e))
+        hh = 0.5 * h * h
+        p = q[i0] - q[i1] + h * (v[i0] - v[i1]) + hh * (a[i0] - a[i1]) - e
+        set_(self.spring, "offset", e - dk * (contact_ramp_scalar(p, self.w) if self.contact else p))
         if self.er > 0:
             set_(self.spring, "velocityOffset", ed)
+        if self.coast is None:
+            return
         far = self.coast_far_open(mbs, h, e)
         self.switch_coast(mbs, not far)
-        if self.coast is None or far:
+        if far:
             return
         i0, i1 = self._coast_index
         gap = self.b - e
-        set_(self.coast, "offset", gap - dk * self._ramp(self._predicted(q, v, a, h, i0, i1) - gap))
+        p = q[i0] - q[i1] + h * (v[i0] - v[i1]) + hh * (a[i0] - a[i1]) - gap
+        set_(self.coast, "offset", gap - dk * (contact_ramp_scalar(p, self.w) if self.contact else p))
         if self.er > 0:
             set_(self.coast, "velocityOffset", -ed)
 
-    @staticmethod
-    def _predicted(q, v, a, h, i0, i1) -> float:
-        """The flank approach q[i0] - q[i1] predicted to the end of the step."""
-        return q[i0] - q[i1] + h * (v[i0] - v[i1]) + 0.5 * h * h * (a[i0] - a[i1])
+    def _indices(self, mbs) -> None:
+        if self._index is None:
+            self._index = tuple(mbs.GetNodeODE2Index(n) for n in self.aux)
+            if self.coast is not None:
+                self._coast_index = tuple(mbs.GetNodeODE2Index(n) for n in self.coast_aux)

@@ -84,12 +84,11 @@ class StepUpdater:
     def start_of_step_state(self, mbs):
         """(q, q_t): all ODE2 coordinates and velocities at the start of the step, read once per
         step for every reader (one read instead of two per reader and step); None outside a step."""
-        if not self._in_step:
-            return None
-        if self._state is None:
+        state = self._state
+        if state is None and self._in_step:
             sd, C = mbs.systemData, exu.ConfigurationType.StartOfStep
-            self._state = (sd.GetODE2Coordinates(C), sd.GetODE2Coordinates_t(C))
-        return self._state
+            state = self._state = (sd.GetODE2Coordinates(C), sd.GetODE2Coordinates_t(C))
+        return state
 
     def start_of_step_acceleration(self, mbs):
         """All ODE2 accelerations at the start of the step, read once per step; None outside a step."""
@@ -177,19 +176,20 @@ class SpinReader:
 
     def angle_rate(self, mbs, configuration=None):
         """Return (angle, rate) of the node for the given configuration."""
+        if self.is_rxyz and configuration is None:
+            upd = self._updater
+            if upd is None:  # the system's StepUpdater, looked up once (it lives as long as mbs)
+                upd = self._updater = mbs.variables.get(_UPDATER_KEY)
+            state = upd.start_of_step_state(mbs) if upd is not None else None
+            if state is not None:  # inside a step: the step's one read of all coordinates
+                i = self._index
+                if i is None:
+                    i = self._index = mbs.GetNodeODE2Index(self.node) + 5
+                return self._ref + float(state[0][i]), float(state[1][i])
         exu = self._exu
         OV = exu.OutputVariableType
         cfg = exu.ConfigurationType.StartOfStep if configuration is None else configuration
         if self.is_rxyz:
-            upd = None
-            if configuration is None:  # the system's StepUpdater, looked up once (it lives as long as mbs)
-                upd = self._updater if self._updater is not None else mbs.variables.get(_UPDATER_KEY)
-                self._updater = upd
-            state = upd.start_of_step_state(mbs) if upd is not None else None
-            if state is not None:  # inside a step: the step's one read of all coordinates
-                if self._index is None:
-                    self._index = mbs.GetNodeODE2Index(self.node) + 5
-                return self._ref + float(state[0][self._index]), float(state[1][self._index])
             q = mbs.GetNodeOutput(self.node, OV.Coordinates, configuration=cfg)
             v = mbs.GetNodeOutput(self.node, OV.Coordinates_t, configuration=cfg)
             return self._ref + float(q[5]), float(v[5])
