@@ -63,6 +63,17 @@ def _rel(a, b):
     return float(np.sqrt(np.mean((a - b) ** 2)) / np.std(a))
 
 
+def _mesh_and_bearing_errors(ref, new):
+    """({pair: RMS of the mesh-force difference over the reference's RMS}, the largest _rel of the bearing
+    forces that fluctuate by more than 1 N) of two runs."""
+    mesh = {}
+    for pair in ("pair1", "pair2"):
+        a, b = ref[f"mesh:{pair}:force"], new[f"mesh:{pair}:force"]
+        mesh[pair] = float(np.sqrt(np.mean((a - b) ** 2)) / np.sqrt(np.mean(a ** 2)))
+    worst = max(_rel(ref[k], new[k]) for k in ref.signals if k.startswith("bearing:") and np.std(ref[k]) > 1.0)
+    return mesh, worst
+
+
 def test_fast_path_mesh_and_bearing_forces_equal_the_old_path(runs):
     """Default train, 10 ms from the static preload: the mesh forces of both pairs within 0.1 %
     of their RMS (the issue's bound; measured 0.06 % over 20 ms) and 0.5 % of their fluctuation
@@ -98,14 +109,8 @@ def test_decoupled_interior_coordinates_equal_the_reduction_coordinates_in_the_t
     the modal ones to 1e-4 of their largest value, the seats' (with the spin angles) to 1e-8
     (measured 1.8e-5 and 1.4e-9 over 10 ms)."""
     (_, new), (_, ref) = runs["fast"], runs["coupled"]
-    for pair in ("pair1", "pair2"):
-        a, b = ref[f"mesh:{pair}:force"], new[f"mesh:{pair}:force"]
-        assert np.sqrt(np.mean((a - b) ** 2)) < 1e-5 * np.sqrt(np.mean(a ** 2)), pair
-    worst = 0.0
-    for key in ref.signals:
-        if key.startswith("bearing:") and np.std(ref[key]) > 1.0:
-            worst = max(worst, _rel(ref[key], new[key]))
-    assert worst < 1e-3, worst
+    mesh, worst = _mesh_and_bearing_errors(ref, new)
+    assert max(mesh.values()) < 1e-5 and worst < 1e-3, (mesh, worst)
     for name in ("input", "intermediate", "output"):
         a, b = ref[f"shaft:{name}:q"], new[f"shaft:{name}:q"]
         nb = 6 * len(runs["fast"][0].shafts[name].seat_nodes)
@@ -144,13 +149,8 @@ def test_held_bearing_ripple_equals_the_per_step_ripple_in_the_train(runs):
     every step: mesh forces within 0.01 % of their RMS, bearing forces within 1 % of their fluctuation
     (measured 0.003 % and 0.27 % over 40 ms; halving h changes the bearing forces by 12 %)."""
     (_, held), (_, ref) = runs["fast"], runs["perstep"]
-    for pair in ("pair1", "pair2"):
-        a, b = ref[f"mesh:{pair}:force"], held[f"mesh:{pair}:force"]
-        assert np.sqrt(np.mean((a - b) ** 2)) < 1e-4 * np.sqrt(np.mean(a ** 2)), pair
-    worst = 0.0
-    for key in ref.signals:
-        if key.startswith("bearing:") and np.std(ref[key]) > 1.0:
-            worst = max(worst, _rel(ref[key], held[key]))
+    mesh, worst = _mesh_and_bearing_errors(ref, held)
+    assert max(mesh.values()) < 1e-4, mesh
     assert 0.0 < worst < 1e-2  # the hold does change them, a little
 
 
@@ -160,12 +160,8 @@ def test_split_mesh_stiffness_equals_the_implicit_law_in_the_train(runs):
     0.068 % over 40 ms, against 0.9 / 5.7 % for halving h), bearing forces within 1 % of their
     fluctuation, and fewer Newton iterations (measured 1.61 instead of 2.27 per step)."""
     (_, split), (_, ref) = runs["fast"], runs["implicit"]
-    for pair in ("pair1", "pair2"):
-        a, b = ref[f"mesh:{pair}:force"], split[f"mesh:{pair}:force"]
-        assert np.sqrt(np.mean((a - b) ** 2)) < 1e-3 * np.sqrt(np.mean(a ** 2)), pair
-    for key in ref.signals:
-        if key.startswith("bearing:") and np.std(ref[key]) > 1.0:
-            assert _rel(ref[key], split[key]) < 1e-2, key
+    mesh, worst = _mesh_and_bearing_errors(ref, split)
+    assert max(mesh.values()) < 1e-3 and worst < 1e-2, (mesh, worst)
     assert split.meta["newton"]["iterations_per_step"] < ref.meta["newton"]["iterations_per_step"] - 0.3
 
 
