@@ -120,6 +120,7 @@ def summary(results, t_start: float | None = None) -> dict:
         "theoretical_output_speed_rpm": float(abs(w_theory) * 30 / np.pi),
         "max_output_speed_error_percent": float(100 * np.max(np.abs(w_out - w_theory)) / abs(w_theory)),
         "mesh": {}, "bearings": {}, "support_force_peaks": {},
+        "implausible_values": list(meta.get("implausible_values", [])),
     }
     fm = mesh_frequencies(results)
     for name in meta["pairs"]:

@@ -11,6 +11,9 @@ def case_markdown(summaries: dict) -> str:
                                     if k in ("engine_model", "coupling", "crankshaft") and v), "",
              "| run | input r/min | output r/min | ratio / gear ratio - 1 | max output-speed error % | "
              "mesh 1 RMS kN | mesh 2 RMS kN | wall s | steps/s |", "|---|---|---|---|---|---|---|---|---|"]
+    if b.get("implausible_values"):  # the train file's allow_implausible let these through
+        lines[4:4] = ["**Warning: values outside the plausible ranges (allow_implausible):** "
+                      + "; ".join(b["implausible_values"]), ""]
     for name, s in summaries.items():
         m = list(s["mesh"].values())
         lines.append(f"| {name} | {s['mean_input_speed_rpm']:.1f} | {s['mean_output_speed_rpm']:.1f} | "

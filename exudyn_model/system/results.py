@@ -220,6 +220,8 @@ def collect_results(model, settings, wall: float, completed: bool, stopped_at: f
         "gear_polar_inertia_kgm2": {g: float(model.gears[g].polar_inertia) for g in model.gears},
         "shaft_polar_inertia_kgm2": {s: float(b.polar_inertia) for s, b in model.shafts.items()},
         "mesh_damping_Ns_per_m": {k: float(v.law.damping) for k, v in model.meshes.items()},
+        # the values outside the plausible ranges that the train file's allow_implausible let through
+        "implausible_values": list(getattr(model.train, "implausible", ())),
     }
     meta["sane_until_s"] = sane_until(t, sig, {f"omega:{g.name}": op.shaft_speeds[g.shaft] for g in model.train.gears})
     return TrainResults(t, sig, meta, completed, stopped_at, message)

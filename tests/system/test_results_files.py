@@ -140,3 +140,31 @@ def test_a_signal_during_the_save_takes_effect_after_it(tmp_path, sig):
     assert sorted(f.name for f in tmp_path.iterdir()) == ["metadata.json", "results.nc"]
     back = TrainResults.load(tmp_path)
     assert not back.completed and back.stopped_at == 1e-3
+
+
+def test_values_let_through_by_allow_implausible_reach_the_metadata_and_the_summary():
+    """A train file with allow_implausible and a mesh damping ratio of 0.25 (plausible: <= 0.2): the run's
+    metadata lists the value and the case summary.md warns about it; the paper train lists nothing."""
+    from importlib import resources
+    import tomllib
+
+    from exudyn_model.config.params import load_train, parse_train
+    from exudyn_model.report.analysis import summary
+    from exudyn_model.report.summary import case_markdown
+    from exudyn_model.system.build import build_train
+    from exudyn_model.system.options import ModelOptions
+    from exudyn_model.system.simulate import SolverSettings, run
+
+    text = resources.files("exudyn_model.data").joinpath("paper_train.toml").read_text(encoding="utf-8")
+    train = parse_train(tomllib.loads("allow_implausible = true\n"
+                                      + text.replace("damping_ratio = 0.07", "damping_ratio = 0.25", 1)))
+    settings = SolverSettings(t_end=4e-4)
+    out = {}
+    for name, t in (("implausible", train), ("paper", load_train())):
+        out[name] = run(build_train(t, ModelOptions(shafts="rigid")), settings, progress=False)
+    notes = out["implausible"].meta["implausible_values"]
+    assert len(notes) == 1 and "damping_ratio = 0.25" in notes[0]
+    assert out["paper"].meta["implausible_values"] == []
+    s = {"baseline": summary(out["implausible"], t_start=0.0)}
+    assert "values outside the plausible ranges (allow_implausible):** " + notes[0] in case_markdown(s)
+    assert "plausible ranges" not in case_markdown({"baseline": summary(out["paper"], t_start=0.0)})
