@@ -12,7 +12,11 @@
 4. submits one task per missing run (studies.task.run_one: every task builds its own Exudyn system)
    to the executor (studies.executors.make_executor, or the one given), and records each as it
    finishes; the store ``out/study.nc`` (studies.store) is rewritten atomically as runs finish (at
-   most every ``STORE_INTERVAL_S``) and at the end, also when the loop is interrupted.
+   most every ``STORE_INTERVAL_S``) and at the end, also when the loop is interrupted;
+5. stops as a whole when interrupted: Ctrl-C, SIGTERM (:class:`StopSignals`) or a run that a
+   signal stopped (status "interrupted"): the runs not started are cancelled, the running ones stopped
+   (studies.executors.stop: they save their partial results), the store written, KeyboardInterrupt
+   raised; the next call runs what is not complete.
 
 Results are bit-identical whichever executor runs them (tests/studies/test_runner.py).
 """
@@ -21,11 +25,13 @@ from __future__ import annotations
 from contextlib import nullcontext
 from dataclasses import dataclass
 from pathlib import Path
+import signal
+import threading
 import time
 import traceback
 from typing import Any, Callable, Iterable
 
-from exudyn_model.studies.executors import completed, make_executor
+from exudyn_model.studies.executors import completed, make_executor, stop
 from exudyn_model.studies.spec import RunSpec
 from exudyn_model.studies.store import RUNS, build_dataset, open_store, read_record, write_store
 from exudyn_model.studies.task import run_one
@@ -74,6 +80,45 @@ def _error_record(spec: RunSpec, key: str, message: str) -> dict:
 
 def _describe(spec: RunSpec) -> str:
     return ", ".join(f"{k}={v}" for k, v in spec.labels.items()) or "run"
+
+
+def _interrupted(future) -> bool:
+    """True for a finished future whose run was stopped by a signal (status "interrupted")."""
+    if not future.done() or future.cancelled() or future.exception() is not None:
+        return False
+    return future.result().get("status") == "interrupted"
+
+
+class StopSignals:
+    """While inside (main thread only): SIGTERM, and SIGINT unless it is ignored, only set ``received``
+    (the signal's name); :meth:`check` raises KeyboardInterrupt at a safe point of the runner's loop. So a
+    terminated study stops as one interrupted by Ctrl-C (its store written, its workers stopped) instead of
+    dying at once and leaving its pool's workers running, and no signal lands in the middle of an import
+    or a file write. A solve in this process handles both signals itself (mbs.solve.stop_on_signals)."""
+
+    def __init__(self):
+        self.received = ""
+        self._old = {}
+
+    def _handler(self, signum, frame):
+        self.received = signal.Signals(signum).name
+
+    def check(self) -> None:
+        if self.received:
+            raise KeyboardInterrupt(self.received)
+
+    def __enter__(self):
+        if threading.current_thread() is threading.main_thread():
+            for sig in (signal.SIGINT, signal.SIGTERM):
+                if signal.getsignal(sig) is not signal.SIG_IGN:  # a background job's ignored Ctrl-C stays so
+                    self._old[sig] = signal.signal(sig, self._handler)
+        return self
+
+    def __exit__(self, *exc):
+        for sig, old in self._old.items():
+            signal.signal(sig, old)
+        self._old = {}
+        return False
 
 
 def run_study(specs: Iterable[RunSpec], out, *, workers: int | None = None, scheduler=None, executor=None,
@@ -128,11 +173,18 @@ def run_study(specs: Iterable[RunSpec], out, *, workers: int | None = None, sche
     executed = []
     if todo:
         warm_reductions(list(todo.values()), say=say)
-        with (nullcontext(executor) if executor is not None else make_executor(workers, scheduler)) as ex:
-            futures = {ex.submit(run_one, spec, str(out / RUNS / key), reduce): key for key, spec in todo.items()}
+        with StopSignals() as signals, \
+                (nullcontext(executor) if executor is not None else make_executor(workers, scheduler)) as ex:
+            futures = {}
             last = time.monotonic()
             try:
-                for i, f in enumerate(completed(futures), 1):
+                for key, spec in todo.items():
+                    signals.check()
+                    f = ex.submit(run_one, spec, str(out / RUNS / key), reduce)
+                    futures[f] = key
+                    if _interrupted(f):  # run in this process (InProcessExecutor) and stopped by a signal
+                        break
+                for i, f in enumerate(completed(futures, check=signals.check), 1):
                     key = futures[f]
                     try:
                         rec = f.result()
@@ -143,11 +195,23 @@ def run_study(specs: Iterable[RunSpec], out, *, workers: int | None = None, sche
                     if progress:
                         say(f"[{i}/{len(todo)}] {_describe(todo[key])}: {rec['status']} in {rec['wall_s']:.1f} s"
                             + (f" ({rec['error']})" if rec["error"] else ""))
+                    if rec["status"] == "interrupted":  # a signal reached the run: the whole study stops
+                        raise KeyboardInterrupt(f"run {key} interrupted")
                     if time.monotonic() - last >= STORE_INTERVAL_S:
                         store()
                         last = time.monotonic()
-            except BaseException:
-                store()  # interrupted: the runs finished so far, the rest "pending"
+            except BaseException as e:
+                # interrupted (Ctrl-C, SIGTERM, a run stopped by a signal) or failed here: the runs not started
+                # are cancelled, the running ones told to stop and recorded as they end; the rest stays "pending"
+                stop(ex, [f for f in futures if futures[f] not in records])
+                for f, key in futures.items():
+                    if key not in records and f.done() and not f.cancelled() and f.exception() is None:
+                        records[key] = f.result()
+                        executed.append(key)
+                store()
+                why = "interrupted" if isinstance(e, KeyboardInterrupt) else f"stopped by {type(e).__name__}"
+                say(f"study: {why}; {sum(r.get('status') == 'complete' for r in records.values())} runs complete, "
+                    f"the others run on the next call; store {out / 'study.nc'}")
                 raise
     ds = store()
     n_ok = int((ds["status"].values == "complete").sum())

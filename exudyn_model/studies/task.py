@@ -5,7 +5,8 @@ Dask cluster); it builds its own Exudyn system. It writes ``run_dir/results.nc``
 (system.results.TrainResults.save) and then, last, ``run_dir/record.json`` (studies.store.write_record):
 the run's row of the study store. A folder with a record whose status is "complete" is a finished
 run. An exception inside the run is caught and returned as the record of status "error" with its
-message (no record file: the run is tried again on the next call).
+message (no record file: the run is tried again on the next call). A run in a pool worker that has been
+asked to stop (studies.executors.stop_requested) returns status "interrupted" without solving (no record).
 """
 from __future__ import annotations
 
@@ -16,6 +17,7 @@ import traceback
 from exudyn_model.config.run_limits import check_train_run
 from exudyn_model.engine.coupling import describe, two_stage_series
 from exudyn_model.report.analysis import summary
+from exudyn_model.studies.executors import stop_requested
 from exudyn_model.studies.spec import RunSpec, resolved_key
 from exudyn_model.studies.store import RECORD, write_record
 from exudyn_model.system.build import build_train
@@ -46,6 +48,9 @@ def run_one(spec: RunSpec, run_dir, reduce=None) -> dict:
     wall_s, summary (flat_summary), features (reduce(results) or {})."""
     t0 = time.perf_counter()
     key = ""
+    if stop_requested():  # a run still queued when the study stopped
+        return {"key": key, "status": "interrupted", "error": "not started", "wall_s": 0.0, "summary": {},
+                "features": {}, "labels": dict(spec.labels)}
     run_dir = Path(run_dir)
     (run_dir / RECORD).unlink(missing_ok=True)  # a run begun again is not finished until its new record
     try:
@@ -57,6 +62,9 @@ def run_one(spec: RunSpec, run_dir, reduce=None) -> dict:
         if options.engine_model == "multibody" and options.coupling == "two-stage":
             series = two_stage_series(train, options.crankshaft, options.n_engine_orders, gravity=options.gravity)
         model = build_train(train, options, engine_series=series)
+        if stop_requested():  # the study is stopping (studies.executors.stop): no record, it runs next time
+            return {"key": key, "status": "interrupted", "error": "stopped before its solve",
+                    "wall_s": time.perf_counter() - t0, "summary": {}, "features": {}, "labels": dict(spec.labels)}
         r = run(model, settings, progress=False)
         r.meta.update(engine=describe(model), key=key, labels=dict(spec.labels),
                       provenance=provenance(spec.config, spec.overrides))

@@ -31,3 +31,24 @@ def kill_worker_at_1400(results):
                                             - 1400.0) < 1e-6:
         os._exit(3)
     return mesh_spectrum(results)
+
+
+SIGNAL_STUDY_SPEEDS = (1400.0, 1500.0, 1600.0, 1700.0, 1800.0, 1900.0)
+
+
+def signal_study_specs():
+    """Six short rigid runs (the study that tests/studies/test_study_signals.py interrupts)."""
+    from exudyn_model.studies.spec import RunSpec
+
+    return [RunSpec(overrides={"engine.speed_rpm": s}, options={"shafts": "rigid"}, solver={"t_end": 0.03},
+                    labels={"speed_rpm": s}) for s in SIGNAL_STUDY_SPEEDS]
+
+
+def run_signal_study(out):
+    """The main of that study's subprocess: two pool workers; exit code 130 when interrupted."""
+    from exudyn_model.studies.runner import run_study
+
+    try:
+        run_study(signal_study_specs(), out, workers=2, say=lambda m: print(m, flush=True))
+    except KeyboardInterrupt:
+        raise SystemExit(130)
