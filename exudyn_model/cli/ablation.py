@@ -12,8 +12,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from exudyn_model.cli.common import (add_progress_arguments, add_train_arguments, fail, load_train_arguments,
-                                     warn_implausible)
+from exudyn_model.cli.common import (add_progress_arguments, add_train_arguments, fail, interrupted,
+                                     load_train_arguments, warn_implausible)
 from exudyn_model.config.params import ConfigError
 from exudyn_model.config.run_limits import check_option, check_out_dir, check_train_run, output_step
 from exudyn_model.studies.ablation import ablation_features, ablation_specs, check_variants, variants
@@ -60,6 +60,8 @@ def main(argv=None) -> int:
         files = write_ablation_report(study, out, figures=not a.no_figures)
     except (ValueError, RuntimeError, OSError) as e:
         return fail(e)
+    except KeyboardInterrupt:
+        return interrupted(out)
     for f in files:
         say(f"  {f}")
     bad = [str(v) for v, s in zip(study.dataset["variant"].values, study.dataset["status"].values) if s != "complete"]

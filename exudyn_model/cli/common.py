@@ -28,6 +28,13 @@ def fail(error: Exception) -> int:
     return 2
 
 
+def interrupted(out) -> int:
+    """A study stopped by Ctrl-C or SIGTERM (studies.runner): say what is kept and how to go on; exit code 130."""
+    print(f"interrupted: the runs that finished are in {out}; run the same command again to complete the rest",
+          file=sys.stderr)
+    return 130
+
+
 def warn_implausible(train: TrainParams) -> None:
     """One warning line per value that allow_implausible let through."""
     for note in train.implausible:

@@ -23,7 +23,7 @@ from __future__ import annotations
 import argparse
 import time
 
-from exudyn_model.cli.common import fail
+from exudyn_model.cli.common import fail, interrupted
 from exudyn_model.config.params import ConfigError
 from exudyn_model.config.parts import load_checked
 from exudyn_model.config.run_limits import check_out_dir, check_train_run, output_step
@@ -75,6 +75,8 @@ def main(argv=None) -> int:
                          f_max=a.f_max, say=say, progress=not a.quiet)
     except (ConfigError, ValueError, RuntimeError, OSError) as e:
         return fail(e)
+    except KeyboardInterrupt:
+        return interrupted(out)
     say(f"done in {time.perf_counter() - t0:.0f} s: {len(done['speeds'])} of {len(speeds)} speeds, "
         f"{len(done['resonances'])} resonances; results in {out}/")
     for p in done["files"]:

@@ -1,8 +1,9 @@
 """A study stopped by a signal (studies.runner.StopSignals, studies.executors.stop): SIGTERM or SIGINT to
 the main process of a two-worker study ends it within seconds, with no worker process left running, the
 store written (the finished runs "complete", the others "interrupted" or "pending", none half written),
-and the next call runs only what is not complete (checked after SIGTERM). Reference: the same study before the change kept its
-workers running its queued runs for tens of seconds after SIGTERM, with the store never written."""
+and the next call runs only what is not complete (checked after SIGTERM). Reference: the same study
+before the change kept its workers running its queued runs for tens of seconds after SIGTERM, with the
+store never written."""
 import os
 from pathlib import Path
 import signal
@@ -69,3 +70,19 @@ def test_a_signal_stops_the_study_its_workers_and_writes_the_store(tmp_path, sig
     again = run_study(study_tasks.signal_study_specs(), out, workers=1, say=lambda m: None)
     assert list(again.dataset["status"].values) == ["complete"] * len(status)
     assert len(again.executed) == len(status) - done_before  # only what was not complete
+
+
+@pytest.mark.parametrize("command", ["speed_sweep", "ablation"])
+def test_the_study_commands_say_what_is_kept_and_exit_130_when_interrupted(command, tmp_path, monkeypatch, capsys):
+    from importlib import import_module
+
+    mod = import_module(f"exudyn_model.cli.{command}")
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt("SIGTERM")
+
+    monkeypatch.setattr(mod, "run_sweep" if command == "speed_sweep" else "run_study", interrupted)
+    out = tmp_path / "out"
+    assert mod.main(["--out", str(out), "--quiet"]) == 130
+    err = capsys.readouterr().err
+    assert f"interrupted: the runs that finished are in {out}" in err and "run the same command again" in err
