@@ -45,7 +45,7 @@ from exudyn_model.config.parts import flywheel_params
 from exudyn_model.mbs.progress import Reporter, callback_phase
 from exudyn_model.mbs.solve import SolverSettings
 from exudyn_model.physics.engine_orders import fourier_eval
-from fem.cache import cache_key
+from fem.cache import cache_key, cached
 from fem.cache_lock import locked
 
 ENGINE_MODELS = ("analytic", "multibody")
@@ -66,6 +66,11 @@ def check_options(engine_model: str, coupling: str, crankshaft: str, engine: str
     if engine_model == "multibody" and coupling == "coupled" and engine == "average":
         raise ValueError("engine='average' (mean torque only) cannot be combined with the coupled multibody engine "
                          "(its torque comes from the gas forces); use coupling='two-stage'")
+
+
+# the version of the two-stage series in the cache (engine_series entries): bump it when the multibody
+# engine, its run or the series fit changes, so that cached series are computed again
+SERIES_VERSION = 1
 
 
 @dataclass(frozen=True)
@@ -195,15 +200,49 @@ def series_from_results(results, n_orders: int, crankshaft: str = "rigid", drive
                               (float(results.t[m][0]), float(results.t[m][-1])))
 
 
+def series_key(train, crankshaft: str, n_orders: int, settings: TwoStageSettings, gravity: bool) -> str:
+    """The cache key of a two-stage series: everything the engine-alone run reads from the train (the
+    engine, its geometry, the indicator diagram, the flywheel), the crankshaft model, the orders, the
+    run settings, gravity and SERIES_VERSION."""
+    engine, geometry, indicator = engine_from_train(train)
+    return cache_key("two-stage-series", SERIES_VERSION, engine, geometry, indicator.angles, indicator.pressures,
+                     flywheel_params(train), crankshaft, int(n_orders), settings, bool(gravity))
+
+
+def _series_arrays(s: EngineTorqueSeries) -> dict:
+    return {"t0": np.array(s.t0), "a": np.asarray(s.a, float), "b": np.asarray(s.b, float),
+            "rel_rms_error": np.array(s.rel_rms_error), "crankshaft": np.array(s.crankshaft),
+            "drive": np.array(s.drive), "cycle": np.asarray(s.cycle, float)}
+
+
+def _series_of(arrays) -> EngineTorqueSeries:
+    return EngineTorqueSeries(float(arrays["t0"]), tuple(float(v) for v in arrays["a"]),
+                              tuple(float(v) for v in arrays["b"]), float(arrays["rel_rms_error"]),
+                              str(arrays["crankshaft"]), str(arrays["drive"]), tuple(float(v) for v in arrays["cycle"]))
+
+
 def two_stage_series(train=None, crankshaft: str = "rigid", n_orders: int = 48,
                      settings: TwoStageSettings = TwoStageSettings(), gravity: bool = False, reduced=None,
-                     progress=None) -> EngineTorqueSeries:
+                     progress=None, use_cache: bool = True) -> EngineTorqueSeries:
     """Run the multibody engine alone and return its flange-torque series (module
-    docstring). n_orders: half orders kept (train.ModelOptions.n_engine_orders)."""
+    docstring). n_orders: half orders kept (train.ModelOptions.n_engine_orders).
+    use_cache: look the series up in the reduction cache first (fem.cache, kind "engine_series", key
+    :func:`series_key`; a study's variants and a repeated case run the engine once); one process computes
+    it, the others wait and load (fem.cache_lock). A given `reduced` crankshaft is always run."""
     if crankshaft not in CRANKSHAFTS:
         raise ValueError(f"crankshaft must be one of {CRANKSHAFTS}, got {crankshaft!r}")
-    res = run_engine_alone(train, crankshaft, settings, gravity, reduced, progress)
-    return series_from_results(res, n_orders, crankshaft, settings.drive)
+    train = load_train() if train is None else train
+
+    def compute():
+        res = run_engine_alone(train, crankshaft, settings, gravity, reduced, progress)
+        return series_from_results(res, n_orders, crankshaft, settings.drive)
+
+    if not use_cache or reduced is not None:
+        return compute()
+    key = series_key(train, crankshaft, n_orders, settings, gravity)
+    with locked("engine_series", key[:32]):
+        arrays, _ = cached("engine_series", key, lambda: _series_arrays(compute()))
+    return _series_of(arrays)
 
 
 def variant_options(options, variant: dict):

@@ -214,3 +214,27 @@ def test_case_script_with_the_multibody_engine(tmp_path, load_case):
     s = json.loads((tmp_path / "summary.json").read_text())
     assert abs(s["baseline"]["speed_ratio_error"]) < 1e-3
     assert (tmp_path / "fig15b_output_speed_engine.png").stat().st_size > 10_000
+
+
+def test_the_two_stage_series_is_computed_once_and_loaded_bit_identical(train, monkeypatch):
+    """engine.coupling.two_stage_series with the cache (fem.cache, kind "engine_series"): the second call
+    for the same engine loads the first one's series without running the engine (bit-identical), and a
+    change of anything the engine run reads (here the IMEP, the orders, the crankshaft model) is a new key."""
+    import exudyn_model.engine.coupling as coupling
+    from exudyn_model.config.params import apply_overrides
+    import tomllib
+    from importlib import resources
+
+    settings = TwoStageSettings(step=2e-5)
+    first = coupling.two_stage_series(train, "rigid", 24, settings)
+    runs = []
+    monkeypatch.setattr(coupling, "run_engine_alone", lambda *a, **k: runs.append(a) or pytest.fail("ran again"))
+    again = coupling.two_stage_series(load_train(), "rigid", 24, settings)
+    assert again == first and not runs
+    raw = tomllib.loads(resources.files("exudyn_model.data").joinpath("paper_train.toml").read_text(encoding="utf-8"))
+    apply_overrides(raw, {"engine.imep_MPa": 1.6})
+    key = coupling.series_key(train, "rigid", 24, settings, False)
+    assert coupling.series_key(parse_train(raw), "rigid", 24, settings, False) != key
+    assert coupling.series_key(train, "rigid", 48, settings, False) != key
+    assert coupling.series_key(train, "ffrf", 24, settings, False) != key
+    assert coupling.series_key(train, "rigid", 24, settings, True) != key
