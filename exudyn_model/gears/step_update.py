@@ -152,8 +152,10 @@ class SplitMeshStepUpdate(MeshStepUpdate):
         upd = self._updater if self._updater is not None else step_updater(mbs)
         self._updater = upd
         state = upd.start_of_step_state(mbs) if configuration is None else None
-        if state is None or not self._index:
-            self._indices(mbs)
+        if self._index is None:  # the flanks' aux coordinates (known after Assemble)
+            self._index = tuple(mbs.GetNodeODE2Index(n) for n in self.aux)
+            if self.coast is not None:
+                self._coast_index = tuple(mbs.GetNodeODE2Index(n) for n in self.coast_aux)
         k, e, ed = self.coefficients(mbs, h, configuration)
         if state is None or not self.resolved(h):
             # a refresh at a configuration or a static solve's load step: the implicit form (k itself in the
@@ -162,7 +164,7 @@ class SplitMeshStepUpdate(MeshStepUpdate):
             MeshStepUpdate.set(self, mbs, k, e, ed)
             self._split = False
             return
-        # a time step: the start-of-step approach of each flank predicted to the step's end (_predicted),
+        # a time step: the start-of-step approach of each flank predicted to the step's end,
         # inline with local names (this runs once per mesh and step):
         # p* = q[i0] - q[i1] + h (v[i0] - v[i1]) + h^2 / 2 (a[i0] - a[i1]) of the flank's aux coordinates
         q, v = state
@@ -192,9 +194,3 @@ class SplitMeshStepUpdate(MeshStepUpdate):
         set_(self.coast, "offset", gap - dk * (contact_ramp_scalar(p, self.w) if self.contact else p))
         if self.er > 0:
             set_(self.coast, "velocityOffset", -ed)
-
-    def _indices(self, mbs) -> None:
-        if self._index is None:
-            self._index = tuple(mbs.GetNodeODE2Index(n) for n in self.aux)
-            if self.coast is not None:
-                self._coast_index = tuple(mbs.GetNodeODE2Index(n) for n in self.coast_aux)
