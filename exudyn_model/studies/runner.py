@@ -126,10 +126,11 @@ def run_study(specs: Iterable[RunSpec], out, *, workers: int | None = None, sche
               rerun_failed: bool = True, attrs: dict | None = None) -> Study:
     """Run `specs` into folder `out` (module docstring) and return the Study. workers / scheduler:
     studies.executors.make_executor; executor: any concurrent.futures.Executor-compatible one instead
-    (left open; an interrupt stops its runs as it does those of a pool made here); reduce(results) -> dict:
-    per-run features (a module-level function, run in the worker); say: where the sparse progress lines
-    go (one per finished run if `progress`); rerun_failed: run again the runs whose solver stopped (status "failed"; errors are always retried);
-    attrs: extra global attributes of the store (e.g. {"study": "ablation"})."""
+    (left open; an interrupt stops its runs as it does those of a pool made here); reduce(results) ->
+    dict: per-run features (a module-level function, run in the worker); say: where the sparse progress
+    lines go (one per finished run if `progress`); rerun_failed: run again the runs whose solver stopped
+    (status "failed"; errors are always retried); attrs: extra global attributes of the store (e.g.
+    {"study": "ablation"})."""
     specs = list(specs)
     for s in specs:
         if not isinstance(s, RunSpec):
