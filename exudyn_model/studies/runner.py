@@ -34,7 +34,7 @@ from typing import Any, Callable, Iterable
 from exudyn_model.studies.executors import completed, make_executor, stop
 from exudyn_model.studies.spec import RunSpec
 from exudyn_model.studies.store import RUNS, build_dataset, open_store, read_record, write_store
-from exudyn_model.studies.task import run_one
+from exudyn_model.studies.task import run_one, unsaved_record
 from exudyn_model.studies.warm import warm_reductions
 from exudyn_model.system.provenance import basic_provenance
 from exudyn_model.system.results import TrainResults
@@ -73,20 +73,21 @@ class Study:
         return ds.set_index(run=names).unstack("run")
 
 
-def _error_record(spec: RunSpec, key: str, message: str) -> dict:
-    return {"key": key, "status": "error", "error": message, "wall_s": 0.0, "summary": {}, "features": {},
-            "labels": dict(spec.labels)}
-
-
 def _describe(spec: RunSpec) -> str:
     return ", ".join(f"{k}={v}" for k, v in spec.labels.items()) or "run"
 
 
+def _finished(future) -> dict | None:
+    """The record of a future that has finished with one, else None (still running, cancelled, raised)."""
+    if not future.done() or future.cancelled() or future.exception() is not None:
+        return None
+    return future.result()
+
+
 def _interrupted(future) -> bool:
     """True for a finished future whose run was stopped by a signal (status "interrupted")."""
-    if not future.done() or future.cancelled() or future.exception() is not None:
-        return False
-    return future.result().get("status") == "interrupted"
+    rec = _finished(future)
+    return rec is not None and rec.get("status") == "interrupted"
 
 
 class StopSignals:
@@ -146,7 +147,8 @@ def run_study(specs: Iterable[RunSpec], out, *, workers: int | None = None, sche
             keys.append(spec.key())
         except Exception as e:  # noqa: BLE001 -- a spec that does not resolve is recorded; the rest go on
             keys.append("")
-            records[id(spec)] = _error_record(spec, "", traceback.format_exception_only(type(e), e)[-1].strip())
+            message = traceback.format_exception_only(type(e), e)[-1].strip()
+            records[id(spec)] = unsaved_record(spec, "", "error", message)
     todo = {}
     for spec, key in zip(specs, keys):
         if not key or key in todo or key in records:
@@ -190,7 +192,7 @@ def run_study(specs: Iterable[RunSpec], out, *, workers: int | None = None, sche
                     try:
                         rec = f.result()
                     except Exception as e:  # noqa: BLE001 -- a lost worker, an unpicklable result, ...
-                        rec = _error_record(todo[key], key, f"{type(e).__name__}: {e}")
+                        rec = unsaved_record(todo[key], key, "error", f"{type(e).__name__}: {e}")
                     records[key] = rec
                     executed.append(key)
                     if progress:
@@ -206,8 +208,9 @@ def run_study(specs: Iterable[RunSpec], out, *, workers: int | None = None, sche
                 # are cancelled, the running ones told to stop and recorded as they end; the rest stays "pending"
                 stop(ex, [f for f in futures if futures[f] not in records])
                 for f, key in futures.items():
-                    if key not in records and f.done() and not f.cancelled() and f.exception() is None:
-                        records[key] = f.result()
+                    rec = _finished(f) if key not in records else None
+                    if rec is not None:
+                        records[key] = rec
                         executed.append(key)
                 store()
                 why = "interrupted" if isinstance(e, KeyboardInterrupt) else f"stopped by {type(e).__name__}"

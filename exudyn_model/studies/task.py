@@ -42,6 +42,13 @@ def flat_summary(s: dict, prefix: str = "") -> dict:
     return out
 
 
+def unsaved_record(spec: RunSpec, key: str, status: str, error: str, wall_s: float = 0.0) -> dict:
+    """The record of a run that saved nothing (an error, a run stopped before its solve): no summary, no
+    features, no record file (it runs again on the next call)."""
+    return {"key": key, "status": status, "error": error, "wall_s": wall_s, "summary": {}, "features": {},
+            "labels": dict(spec.labels)}
+
+
 def run_one(spec: RunSpec, run_dir, reduce=None) -> dict:
     """Run `spec` into `run_dir` (module docstring); returns the record dict: key, status
     ("complete" | "failed": the solver stopped, the partial results are saved | "error"), error,
@@ -49,8 +56,7 @@ def run_one(spec: RunSpec, run_dir, reduce=None) -> dict:
     t0 = time.perf_counter()
     key = ""
     if stop_requested():  # a run still queued when the study stopped
-        return {"key": key, "status": "interrupted", "error": "not started", "wall_s": 0.0, "summary": {},
-                "features": {}, "labels": dict(spec.labels)}
+        return unsaved_record(spec, key, "interrupted", "not started")
     run_dir = Path(run_dir)
     (run_dir / RECORD).unlink(missing_ok=True)  # a run begun again is not finished until its new record
     try:
@@ -63,8 +69,7 @@ def run_one(spec: RunSpec, run_dir, reduce=None) -> dict:
             series = two_stage_series(train, options.crankshaft, options.n_engine_orders, gravity=options.gravity)
         model = build_train(train, options, engine_series=series)
         if stop_requested():  # the study is stopping (studies.executors.stop): no record, it runs next time
-            return {"key": key, "status": "interrupted", "error": "stopped before its solve",
-                    "wall_s": time.perf_counter() - t0, "summary": {}, "features": {}, "labels": dict(spec.labels)}
+            return unsaved_record(spec, key, "interrupted", "stopped before its solve", time.perf_counter() - t0)
         r = run(model, settings, progress=False)
         r.meta.update(engine=describe(model), key=key, labels=dict(spec.labels),
                       provenance=provenance(spec.config, spec.overrides))
@@ -78,5 +83,4 @@ def run_one(spec: RunSpec, run_dir, reduce=None) -> dict:
         return record
     except Exception as e:  # noqa: BLE001 -- recorded with its error; the study goes on
         tb = traceback.format_exception_only(type(e), e)[-1].strip()
-        return {"key": key, "status": "error", "error": tb, "wall_s": time.perf_counter() - t0,
-                "summary": {}, "features": {}, "labels": dict(spec.labels)}
+        return unsaved_record(spec, key, "error", tb, time.perf_counter() - t0)

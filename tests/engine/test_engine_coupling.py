@@ -227,10 +227,8 @@ def test_the_two_stage_series_is_computed_once_and_loaded_bit_identical(train, m
 
     settings = TwoStageSettings(step=2e-5)
     first = coupling.two_stage_series(train, "rigid", 24, settings)
-    runs = []
-    monkeypatch.setattr(coupling, "run_engine_alone", lambda *a, **k: runs.append(a) or pytest.fail("ran again"))
-    again = coupling.two_stage_series(load_train(), "rigid", 24, settings)
-    assert again == first and not runs
+    monkeypatch.setattr(coupling, "run_engine_alone", lambda *a, **k: pytest.fail("the engine ran again"))
+    assert coupling.two_stage_series(load_train(), "rigid", 24, settings) == first
     raw = tomllib.loads(resources.files("exudyn_model.data").joinpath("paper_train.toml").read_text(encoding="utf-8"))
     apply_overrides(raw, {"engine.imep_MPa": 1.6})
     key = coupling.series_key(train, "rigid", 24, settings, False)
